@@ -121,8 +121,9 @@ class RunRecorder:
         self._writer = w
         self._sample(sim)
 
-    def resume(self, sim) -> None:
-        """Restore ``sim`` from the file's last checkpoint and reopen the file for appending."""
+    def resume(self, sim) -> dict:
+        """Restore ``sim`` from the file's last checkpoint and reopen the file for appending;
+        returns the checkpoint's metadata (``finished`` is True for a completed run)."""
         writer = writer_for(self.path)
         state, meta, record = writer.read_checkpoint(self.path)
         sim.restore(state)
@@ -130,6 +131,22 @@ class RunRecorder:
         self._samples = int(meta.get("samples", record))
         self._writer = writer.open(self.path, mode="a")
         self._writer.seek(record)
+        return meta
+
+    def close(self) -> None:
+        """Close the file as it is (after a resume found the run already finished)."""
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+
+    def abandon(self) -> None:
+        """Close after a failure: the file keeps every record up to the last checkpoint, so
+        ``--resume`` can continue it once the cause is fixed."""
+        if self._writer is not None:
+            try:
+                self._writer.sync()
+            finally:
+                self.close()
 
     @staticmethod
     def checkpoint_meta(path: str | Path) -> dict:

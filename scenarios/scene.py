@@ -136,3 +136,152 @@ def configure_pairs(sim, produce: ProduceType, walls: Sequence[str | None] = (No
         used += _set(sim, pm, IMPACTOR_MATERIAL, pair_contact(produce, "impactor"), reduction,
                      reg_params)
     return sorted(set(used))
+
+
+# -- scenario parameters shared by every produce scene ------------------------------------------
+#: Contact kinds a scenario parameter can address: ``wall.E_star``, ``produce.c_n``, ...
+MATERIAL_KINDS = ("wall", "produce", "impactor")
+#: Law parameters offered as scenario parameters (0 = the produce type's value).
+MATERIAL_VALUES = (("E_star", "Pa"), ("G_star", "Pa"), ("c_n", "s"), ("friction", "-"))
+#: Relative scalings (thesis appendix G): ``scale.c_n`` scales every damping constant,
+#: including eq 3.5's slope, intercept and cap.
+SCALES = {"E_star": ("E_star",), "G_star": ("G_star",),
+          "c_n": ("c_n", "slope", "intercept", "c_n_max"), "friction": ("friction",)}
+
+
+def produce_parameters():
+    """The produce, representation and material parameters of every produce scenario."""
+    from producedem.core.parameters import Parameter
+
+    out = [
+        Parameter("produce", "-", "apple", type=str, description="produce type (plugin name)"),
+        Parameter("representation", "-", "clump", type=str, choices=REPRESENTATIONS,
+                  description="multi-sphere clumps of the produce shape, or spheres"),
+        Parameter("max_pebbles", "-", 375, low=1, high=5000, type=int,
+                  description="pebbles per clump (the thesis used 375)"),
+        Parameter("shape_file", "-", "", type=str,
+                  description="scanned STL/OBJ used instead of the shape generator"),
+        Parameter("diameter_min", "m", 0.0, low=0.0, high=1.0,
+                  description="smallest volume-equivalent diameter; 0 = the produce's"),
+        Parameter("diameter_max", "m", 0.0, low=0.0, high=1.0,
+                  description="largest volume-equivalent diameter; 0 = the produce's"),
+        Parameter("reduction", "-", "proximity", type=str,
+                  description="contact-reduction strategy (thesis 5.4): proximity, all, single"),
+        Parameter("proximity_radius", "m", 0.0, low=0.0, high=0.1,
+                  description="proximity radius; 0 = the produce type's (7.5 mm for apple)"),
+        Parameter("overlap", "-", "facet", type=str,
+                  description="bruise-overlap strategy: facet, lens, none"),
+        Parameter("max_overlap", "-", 0.2, low=0.0, low_open=True, high=1.0,
+                  description="overlap (fraction of the body radius) that stops the run"),
+    ]
+    for kind in MATERIAL_KINDS:
+        for name, unit in MATERIAL_VALUES:
+            out.append(Parameter(f"{kind}.{name}", unit, 0.0, low=0.0, high=1e13,
+                                 description=f"{name} of the produce-{kind} contact; 0 = the "
+                                             "produce type's"))
+    for name in SCALES:
+        out.append(Parameter(f"scale.{name}", "-", 1.0, low=0.0, low_open=True, high=100.0,
+                             description=f"factor on every {name} of the produce's contacts "
+                                         "(sensitivity studies, thesis appendix G)"))
+    return tuple(out)
+
+
+def normalize_material_names(given: Mapping, produce: str) -> dict:
+    """``apple.wall.E_star`` -> ``wall.E_star`` and ``apple.apple.c_n`` -> ``produce.c_n`` for
+    the scenario's produce ``apple`` (issue 7's spelling of nested material values)."""
+    out = {}
+    for key, value in given.items():
+        head, _, rest = key.partition(".")
+        if head == produce and rest:
+            kind, _, name = rest.partition(".")
+            if kind == produce:
+                kind = "produce"
+            if name:
+                key = f"{kind}.{name}"
+        out[key] = value
+    return out
+
+
+def produce_from_params(params: Mapping, registry=None) -> ProduceType:
+    """The scenario's produce type with its material parameters and scalings applied."""
+    from producedem.materials.resolve import override_produce
+
+    if registry is None:
+        from producedem.registry import get_registry
+
+        registry = get_registry()
+    produce = registry.get("produce", params["produce"])
+    overrides = {}
+    for kind in MATERIAL_KINDS:
+        for name, _ in MATERIAL_VALUES:
+            v = params.get(f"{kind}.{name}", 0.0)
+            if v:
+                overrides[f"{kind}.{name}"] = float(v)
+    lo, hi = float(params.get("diameter_min", 0.0)), float(params.get("diameter_max", 0.0))
+    if lo or hi:
+        from producedem.geometry.sizes import bounds
+        from producedem.materials import SizeDistribution
+
+        d0, d1 = bounds(produce.size_distribution)
+        lo, hi = lo or d0, hi or d1
+        if hi < lo:
+            raise ParameterError(f"diameter_max = {hi!r} m is below diameter_min = {lo!r} m")
+        overrides["size_distribution"] = SizeDistribution(kind="uniform", low=lo, high=hi)
+    if overrides:
+        produce = override_produce(produce, overrides, registry)
+    scales = {k: float(params.get(f"scale.{k}", 1.0)) for k in SCALES}
+    if any(v != 1.0 for v in scales.values()):
+        produce = _scaled(produce, scales)
+    return produce
+
+
+def _scaled(produce: ProduceType, scales: Mapping[str, float]) -> ProduceType:
+    import dataclasses
+
+    def scale(params: Mapping) -> dict:
+        out = dict(params)
+        for key, factor in scales.items():
+            for name in SCALES[key]:
+                if name in out and not isinstance(out[name], bool):
+                    out[name] = float(out[name]) * factor
+        return out
+
+    contacts = {k: dataclasses.replace(c, normal_params=scale(c.normal_params),
+                                       tangential_params=scale(c.tangential_params))
+                for k, c in produce.contacts.items()}
+    return dataclasses.replace(produce, contacts=contacts)
+
+
+def diameters(produce: ProduceType, n: int, seed: int) -> np.ndarray:
+    """``n`` volume-equivalent diameters [m] drawn from the produce's size distribution."""
+    from producedem.geometry.sizes import sample_diameters
+
+    return np.asarray(sample_diameters(produce.size_distribution, n, seed), float)
+
+
+def random_quaternions(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Uniformly distributed unit quaternions (w, x, y, z) (Shoemake 1992)."""
+    u1, u2, u3 = rng.random((3, n))
+    a, b = np.sqrt(1 - u1), np.sqrt(u1)
+    return np.column_stack([b * np.cos(2 * np.pi * u3), a * np.sin(2 * np.pi * u2),
+                            a * np.cos(2 * np.pi * u2), b * np.sin(2 * np.pi * u3)])
+
+
+def add_fruits(sim, produce: ProduceType, templates: Sequence[BodyTemplate], positions,
+               orientations, poses=None) -> list:
+    """Add one free body per template at ``positions`` [m] / ``orientations`` (or at the
+    settled ``poses`` of a filling run); returns the results' Fruit records."""
+    from producedem.results.recorder import Fruit
+
+    pm = produce_material(produce)
+    fruits = []
+    for k, t in enumerate(templates):
+        if poses is not None:
+            pos, q = poses.position[k], poses.orientation[k]
+            v, w = poses.velocity[k], poses.angular_velocity[k]
+        else:
+            pos, q, v, w = positions[k], orientations[k], (0, 0, 0), (0, 0, 0)
+        body = sim.add_clump(pos, t.pebbles, t.mass, t.inertia, t.r_eq, orientation=q,
+                             material=pm, velocity=v, angular_velocity=w)
+        fruits.append(Fruit(body, produce.name, t.diameter, t.mass, t.mesh, len(t.pebbles)))
+    return fruits

@@ -22,6 +22,7 @@ from producedem.core.errors import ParameterError
 from producedem.core.parameters import Parameter
 from producedem.core.simulation import Simulation
 from producedem.scenarios.base import Scenario
+from producedem.scenarios.scene import random_quaternions
 
 DIAMETER = 0.065
 DENSITY = 778.0
@@ -60,14 +61,6 @@ def lattice(n: int, d: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     hi = np.array([0.5 * nx * s, 0.5 * ny * s, nz * s])
     pos = np.column_stack([lo[0] + (i + 0.5) * s, lo[1] + (j + 0.5) * s, (k + 0.5) * s])
     return pos, lo, hi
-
-
-def _random_quaternions(rng: np.random.Generator, n: int) -> np.ndarray:
-    """Uniformly distributed unit quaternions (Shoemake 1992)."""
-    u1, u2, u3 = rng.random((3, n))
-    a, b = np.sqrt(1 - u1), np.sqrt(u1)
-    return np.column_stack([b * np.cos(2 * np.pi * u3), a * np.sin(2 * np.pi * u2),
-                            a * np.cos(2 * np.pi * u2), b * np.sin(2 * np.pi * u3)])
 
 
 def _clump(params: dict):
@@ -109,7 +102,7 @@ def build(params: dict) -> Simulation:
         rows = np.column_stack([clump.centers, clump.radii])
         bound = 2.0 * float(np.max(np.linalg.norm(rows[:, :3], axis=1) + rows[:, 3]))
         pos, lo, hi = lattice(n, bound)
-        quats = _random_quaternions(np.random.default_rng(int(params["seed"])), n)
+        quats = random_quaternions(np.random.default_rng(int(params["seed"])), n)
         mass = clump.mass(DENSITY)
         inertia = clump.principal_inertia(DENSITY)
         for p, q in zip(pos, quats, strict=True):

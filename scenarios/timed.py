@@ -1,0 +1,235 @@
+"""Running a produce scene in time: physical filling, progress, incremental results, resume.
+
+Every scenario with fruit in equipment (drum, vibration box, vibrating cylinder, pendulum, a
+custom TOML scene) describes its scene with a ``build(params, poses, filling)`` function and
+hands it to :func:`execute`, which
+
+1. when the scene asks for it, *fills* physically (SPEC.md §8, issue 6): the bodies are placed
+   without overlap, the equipment is held still and the bodies settle under gravity with the
+   scene's own contact laws until they are at rest (``fill_speed``) or ``fill_duration`` has
+   passed; damage during filling is not recorded (it is the loading, not the experiment);
+2. builds the timed scene from the settled poses (time restarts at 0, so wall motions start
+   with the experiment) and records it with a :class:`~producedem.results.recorder.RunRecorder`
+   (one sample every ``output_interval`` s, a checkpoint every ``checkpoint_interval`` s);
+3. shows a progress bar (simulated time, steps/s, ETA) unless ``progress`` is False;
+4. on ``resume=True`` rebuilds the scene without filling, restores the last checkpoint of the
+   results file and continues to the same final result an uninterrupted run gives.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import tempfile
+import time as _time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from producedem.core.errors import ParameterError
+from producedem.core.parameters import Parameter
+
+#: Parameters every timed scenario takes (units SI); scenarios add their own before these.
+COMMON = (
+    Parameter("output_interval", "s", 0.01, low=0.0, low_open=True, high=100.0,
+              description="simulated time between output samples"),
+    Parameter("checkpoint_interval", "s", 1.0, low=0.0, low_open=True, high=1e6,
+              description="simulated time between checkpoints (what a killed run keeps)"),
+    Parameter("dt", "s", 0.0, low=0.0, high=1e-2,
+              description="time step; 0 = automatic from the contact stiffness"),
+    Parameter("seed", "-", 0, low=0, high=2**31 - 1, type=int,
+              description="random seed (sizes, shapes, orientations, packing)"),
+)
+
+#: Parameters of physical filling.
+FILLING = (
+    Parameter("fill_duration", "s", 3.0, low=0.0, high=100.0,
+              description="longest settling time before the timed part starts"),
+    Parameter("fill_speed", "m/s", 0.02, low=0.0, low_open=True, high=10.0,
+              description="filling ends once every body is slower than this"),
+)
+
+
+@dataclass
+class Poses:
+    """Settled state of the bodies, handed from the filling run to the timed run."""
+
+    position: np.ndarray  # (n, 3) m
+    orientation: np.ndarray  # (n, 4) w x y z
+    velocity: np.ndarray  # (n, 3) m/s
+    angular_velocity: np.ndarray  # (n, 3) rad/s
+    fill_time: float = 0.0  # s of settling it took
+
+
+@dataclass
+class Scene:
+    """A scene ready to run: an unprepared Simulation and what the results need.
+
+    ``stop(sim) -> bool`` (optional) ends the timed part early when it returns True (a
+    drop test ends once the fruit rebounds).
+    """
+
+    sim: object
+    fruits: list
+    walls: list = field(default_factory=list)
+    used: list = field(default_factory=list)
+    overlap: object = None
+    duration: float = 1.0
+    stop: Callable | None = None
+    wall_motions: Sequence = ()  # Motion per wall mesh, for pictures of the moving equipment
+
+
+def _progress_bar(total: float, enabled: bool, label: str):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="s", unit_scale=False, desc=label, file=sys.stderr,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s simulated "
+                           "[{elapsed}<{remaining}{postfix}]")
+
+
+def settle(sim, duration: float, speed: float, check_every: float = 0.02,
+           progress: bool = False) -> Poses:
+    """Run ``sim`` until every free body is slower than ``speed`` [m/s] (translation, and the
+    surface speed of rotation) or ``duration`` [s] has passed; returns the poses."""
+    sim.prepare()
+    free = np.nonzero(sim.b_mode == 0)[0]
+    every = max(1, int(round(check_every / sim.dt)))
+    bar = _progress_bar(duration, progress, "filling")
+
+    def check(s):
+        if bar is not None:
+            bar.n = min(s.time, duration)
+            bar.refresh()
+        if s.time < 0.1:  # bodies placed at rest start slow: let them start falling first
+            return None
+        v = np.linalg.norm(s.velocities[free], axis=1)
+        w = np.linalg.norm(s.angular_velocities[free], axis=1) * s.b_req[free]
+        if len(free) == 0 or max(v.max(), w.max()) < speed:
+            return False
+        return None
+
+    if duration > 0:
+        sim.run(duration=duration, callback=check, callback_every=every)
+    if bar is not None:
+        bar.close()
+    return Poses(sim.positions, sim.orientations, sim.velocities, sim.angular_velocities,
+                 sim.time)
+
+
+def _samples(scene: Scene, interval: float) -> int:
+    return max(1, int(round(interval / scene.sim.dt)))
+
+
+def execute(name: str, params: dict, build: Callable, output: str | Path | None,
+            progress: bool, resume: bool = False, fills: bool = False,
+            ) -> xr.Dataset:
+    """Run scenario ``name``: ``build(params, poses, filling) -> Scene`` describes the scene.
+
+    ``poses`` is None for the initial placement (and on resume, when the checkpoint supplies
+    the state); ``filling`` is True for the settling run. Returns the results Dataset.
+    """
+    from producedem.results.provenance import run_attributes
+    from producedem.results.recorder import RunRecorder
+
+    seed = int(params.get("seed", 0))
+    tmp = None
+    if output is None:
+        if resume:
+            raise ParameterError("resume needs the results file to continue")
+        tmp = tempfile.TemporaryDirectory()
+        output = Path(tmp.name) / f"{name}.nc"
+    output = Path(output)
+    if resume:
+        _check_same_configuration(output, params)
+        scene = build(params, None, False)
+        fill_time = float(_file_attr(output, "fill_time", 0.0))
+    else:
+        poses = None
+        fill_time = 0.0
+        if fills:
+            filling = build(params, None, True)
+            poses = settle(filling.sim, float(params["fill_duration"]),
+                           float(params["fill_speed"]), progress=progress)
+            fill_time = poses.fill_time
+        scene = build(params, poses, False)
+    sim = scene.sim
+    sim.prepare()
+    every = _samples(scene, float(params["output_interval"]))
+    ck = max(1, int(round(float(params["checkpoint_interval"]) / (every * sim.dt))))
+    attrs = run_attributes(name, params, seed, scene.used)
+    attrs.update(fill_time=fill_time, dt=sim.dt)
+    rec = RunRecorder(output, scene.fruits, walls=scene.walls, attrs=attrs,
+                      checkpoint_every=ck)
+    if resume:
+        meta = rec.resume(sim)
+        if meta.get("finished"):
+            rec.close()
+            if tmp is not None:
+                tmp.cleanup()
+            from producedem.results.recorder import open_results
+
+            return open_results(output, load=True)
+    else:
+        rec.start(sim)
+        rec.checkpoint(sim)
+    total = scene.duration
+    bar = _progress_bar(total, progress, name)
+    wall0 = _time.perf_counter()
+    step0 = sim.step
+
+    def callback(s):
+        rec(s)
+        if bar is not None:
+            rate = (s.step - step0) / max(_time.perf_counter() - wall0, 1e-9)
+            bar.n = min(s.time, total)
+            bar.set_postfix_str(f"{rate:,.0f} steps/s", refresh=False)
+            bar.refresh()
+        if scene.stop is not None and scene.stop(s):
+            return False
+        return None
+
+    remaining = int(math.ceil(total / sim.dt - 1e-9)) - sim.step
+    try:
+        if remaining > 0:
+            sim.run(steps=remaining, callback=callback, callback_every=every)
+    except BaseException:
+        # Keep what was computed: the file holds everything up to the last checkpoint, and the
+        # partial ledger helps to see what went wrong.
+        rec.abandon()
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    ds = rec.finish(sim, scene.overlap)
+    if tmp is not None:
+        tmp.cleanup()
+    return ds
+
+
+def _file_attr(path: Path, name: str, default):
+    import netCDF4
+
+    with netCDF4.Dataset(path) as nc:
+        return nc.getncattr(name) if name in nc.ncattrs() else default
+
+
+def _check_same_configuration(path: Path, params: dict) -> None:
+    """Refuse to resume a file made with other parameters (the result would be neither run)."""
+    if not path.is_file():
+        raise ParameterError(f"resume: results file {str(path)!r} does not exist")
+    stored = _file_attr(path, "configuration", None)
+    if stored is None:
+        raise ParameterError(f"resume: {str(path)!r} is not a producedem results file")
+    old = json.loads(stored)
+    new = json.loads(json.dumps(dict(params), sort_keys=True, default=str))
+    diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+    if diff:
+        shown = ", ".join(f"{k}: file {old.get(k)!r}, now {new.get(k)!r}" for k in diff[:6])
+        raise ParameterError(f"resume: {str(path)!r} was made with other parameters ({shown}); "
+                             "resume with the file's parameters or start a new run")

@@ -11,7 +11,7 @@ try:
 except _metadata.PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
 
-__all__ = ["__version__", "damage", "get_registry", "hookimpl", "sweep"]
+__all__ = ["__version__", "damage", "get_registry", "hookimpl", "open_results", "sweep"]
 
 
 def __getattr__(name):
@@ -24,6 +24,11 @@ def __getattr__(name):
         from producedem.damage_models.bruise_dataset import damage
 
         return damage
+    if name == "open_results":
+        # Importing producedem.results also registers the ``ds.producedem`` accessor.
+        from producedem.results.recorder import open_results
+
+        return open_results
     if name == "sweep":
         from producedem.sweeps import sweep
 

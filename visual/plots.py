@@ -15,22 +15,16 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from producedem.core.errors import ParameterError
+from producedem.validation.experiments import EXPERIMENTS
 from producedem.visual.scene import LABELS
 
 QUANTITIES = ("bv", "ba", "bd")
 
 #: Mean bruise per apple, experiment and the thesis's own simulation (SPEC.md §8, thesis ch. 6):
-#: ``SPEC_MEANS[case][source][quantity]`` in mm^3, mm^2, mm.
+#: ``SPEC_MEANS[case][source][quantity]`` in mm^3, mm^2, mm; the table itself lives in
+#: :mod:`producedem.validation.experiments` (cases spelled ``drum_200`` here).
 SPEC_MEANS: dict[str, dict[str, dict[str, float]]] = {
-    "drum_200": {"experiment": {"bv": 2728, "ba": 5837, "bd": 4.9},
-                 "thesis simulation": {"bv": 3583, "ba": 5518, "bd": 5.1}},
-    "drum_400": {"experiment": {"bv": 3725, "ba": 6775, "bd": 5.6},
-                 "thesis simulation": {"bv": 4785, "ba": 7369, "bd": 5.5}},
-    "box_structured": {"experiment": {"bv": 1273, "ba": 4235, "bd": 3.5},
-                       "thesis simulation": {"bv": 1869, "ba": 5421, "bd": 2.5}},
-    "box_random": {"experiment": {"bv": 1197, "ba": 3791, "bd": 3.0},
-                   "thesis simulation": {"bv": 1626, "ba": 4697, "bd": 2.4}},
-}
+    name.replace("-", "_"): case.means() for name, case in EXPERIMENTS.items()}
 
 _REF_STYLE = {"experiment": ("black", "--"), "thesis simulation": ("tab:blue", ":")}
 

@@ -1,0 +1,235 @@
+"""``ds.producedem``: analysis of a results Dataset (summary table, histograms, comparison).
+
+Registered as an xarray Dataset accessor when ``producedem.results`` is imported (which
+``producedem.open_results`` and every scenario do)::
+
+    ds = producedem.open_results("drum.nc")
+    ds.producedem.summary()              # per produce type: n, mean/sd/min/max, discard share
+    ds.producedem.histogram("bv", bins=8)  # counts per bin, with the bin edges
+    ds.producedem.compare("drum-200")    # against the thesis (SPEC.md §8)
+
+Per-fruit quantities are those of the results layout (``results/layout.py``): ``bv`` [mm3],
+``ba`` [mm2], ``bd`` [mm] after bruise overlap (thesis 5.6), ``peak_force`` [N] and the bruise
+counts before and after overlap.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from producedem.core.errors import ParameterError
+
+#: Industry discard threshold: an apple with more than 100 mm2 of bruise area is discarded
+#: (thesis 4.1, after Lewis et al. 2008).
+DISCARD_AREA = 100.0  # mm2
+
+#: Per-fruit variables the summary describes.
+SUMMARY_VARIABLES = ("bv", "ba", "bd", "peak_force", "bruise_count_before",
+                     "bruise_count_after")
+STATISTICS = ("mean", "sd", "min", "max")
+
+
+def _units(ds: xr.Dataset, name: str) -> str:
+    return str(ds[name].attrs.get("units", ""))
+
+
+@xr.register_dataset_accessor("producedem")
+class ProducedemAccessor:
+    """Analysis of a producedem results Dataset (``ds.producedem``)."""
+
+    def __init__(self, ds: xr.Dataset) -> None:
+        self._ds = ds
+
+    def _per_fruit(self, name: str) -> xr.DataArray:
+        ds = self._ds
+        if name not in ds:
+            raise ParameterError(f"the Dataset has no {name!r}; per-fruit variables: "
+                                 + ", ".join(v for v in ds.data_vars
+                                             if ds[v].dims == ("fruit",)))
+        var = ds[name]
+        if var.dims != ("fruit",):
+            raise ParameterError(f"{name!r} has dims {var.dims}; the analysis needs one value "
+                                 "per fruit (dims ('fruit',))")
+        return var
+
+    def _produce(self) -> np.ndarray:
+        ds = self._ds
+        if "produce" in ds:
+            return np.asarray(ds["produce"].values).astype(str)
+        return np.full(ds.sizes.get("fruit", 0), "produce")
+
+    # -- summary ---------------------------------------------------------------------------
+    def summary(self, discard_area: float = DISCARD_AREA,
+                variables: Sequence[str] = SUMMARY_VARIABLES) -> xr.Dataset:
+        """Per produce type: fruit count, mean / SD / min / max of each per-fruit quantity and
+        the fraction of fruit over the discard threshold.
+
+        Parameters
+        ----------
+        discard_area : float
+            Bruise area [mm2] above which a fruit counts as discarded (default 100 mm2, the
+            industry threshold of thesis 4.1).
+        variables : sequence of str
+            Per-fruit variables to describe (default: bv, ba, bd, peak_force and the bruise
+            counts before and after overlap); a variable the Dataset lacks is skipped.
+
+        Returns
+        -------
+        xarray.Dataset
+            Dims ``produce`` (one entry per produce type present) and ``statistic`` (mean,
+            sd, min, max); each variable keeps its units. ``sd`` is the sample standard
+            deviation (n - 1 in the denominator; NaN for one fruit). ``n_fruit`` and
+            ``discard_fraction`` (share of fruit with ``ba > discard_area``) per produce.
+            ``.to_dataframe()`` gives the table.
+        """
+        try:
+            limit = float(discard_area)
+        except (TypeError, ValueError):
+            limit = float("nan")
+        if not np.isfinite(limit) or limit < 0:
+            raise ParameterError(f"discard_area = {discard_area!r}; allowed: a number >= 0 "
+                                 "[mm2]")
+        ds = self._ds
+        produce = self._produce()
+        kinds = list(dict.fromkeys(produce.tolist()))
+        names = [v for v in variables if v in ds]
+        out = xr.Dataset(coords={"produce": kinds, "statistic": list(STATISTICS)})
+        count = np.array([int(np.sum(produce == k)) for k in kinds], np.int64)
+        out["n_fruit"] = xr.DataArray(count, dims="produce",
+                                      attrs={"units": "1", "long_name": "fruit"})
+        for name in names:
+            values = np.asarray(self._per_fruit(name).values, float)
+            table = np.full((len(kinds), len(STATISTICS)), np.nan)
+            for i, k in enumerate(kinds):
+                v = values[produce == k]
+                if v.size:
+                    table[i] = [v.mean(), v.std(ddof=1) if v.size > 1 else np.nan, v.min(),
+                                v.max()]
+            out[name] = xr.DataArray(table, dims=("produce", "statistic"), attrs={
+                "units": _units(ds, name),
+                "long_name": ds[name].attrs.get("long_name", name)})
+        if "ba" in ds:
+            ba = np.asarray(self._per_fruit("ba").values, float)
+            frac = [float(np.mean(ba[produce == k] > limit)) if n else np.nan
+                    for k, n in zip(kinds, count, strict=True)]
+            out["discard_fraction"] = xr.DataArray(np.array(frac), dims="produce", attrs={
+                "units": "1", "long_name": f"fraction of fruit with bruise area > {limit:g} mm2",
+                "discard_area": limit, "discard_area_units": "mm2"})
+        out.attrs["discard_area"] = limit
+        out.attrs["source"] = "producedem results summary"
+        return out
+
+    # -- histogram -------------------------------------------------------------------------
+    def histogram(self, name: str = "bv", bins: int | Sequence[float] = 10,
+                  range: tuple[float, float] | None = None, ax=None,
+                  plot: bool = False) -> xr.DataArray:
+        """Fruit per bin of a per-fruit quantity (the distributions of thesis Figs 6.9-6.14).
+
+        Parameters
+        ----------
+        name : str
+            Per-fruit variable (``bv`` [mm3], ``ba`` [mm2], ``bd`` [mm], ``peak_force`` ...).
+        bins : int or sequence of float
+            Number of equal bins, or the bin edges (in the variable's units); as
+            :func:`numpy.histogram` (the last bin includes its right edge).
+        range : (float, float), optional
+            Lower and upper edge for ``bins`` equal bins (default: the data's min and max).
+        ax : matplotlib Axes, optional
+            Draw the counts on these axes (bars over the bins, the mean as a line).
+        plot : bool
+            Draw on the current pyplot axes (``matplotlib.pyplot.gca()``) when ``ax`` is not
+            given. For a complete BV/BA/BD figure with the thesis's means use
+            :func:`producedem.visual.plots.bruise_histograms`.
+
+        Returns
+        -------
+        xarray.DataArray
+            ``{name}_count`` [1] along ``bin`` (coordinate: bin centre, in the variable's
+            units) with the coordinates ``bin_lower`` and ``bin_upper`` (the edges).
+        """
+        var = self._per_fruit(name)
+        values = np.asarray(var.values, float)
+        values = values[np.isfinite(values)]
+        if isinstance(bins, bool) or (np.isscalar(bins) and (int(bins) != bins or bins < 1)):
+            raise ParameterError(f"bins = {bins!r}; allowed: a whole number >= 1 or increasing "
+                                 "bin edges")
+        if not np.isscalar(bins):
+            edges = np.asarray(bins, float)
+            if edges.ndim != 1 or edges.size < 2 or np.any(np.diff(edges) <= 0):
+                raise ParameterError(f"bins = {bins!r}; allowed: a whole number >= 1 or "
+                                     "increasing bin edges (at least two)")
+            bins = edges
+        else:
+            bins = int(bins)
+        counts, edges = np.histogram(values, bins=bins, range=range)
+        units = _units(self._ds, name)
+        out = xr.DataArray(counts.astype(np.int64), dims="bin", name=f"{name}_count", coords={
+            "bin": ("bin", 0.5 * (edges[:-1] + edges[1:]), {"units": units,
+                                                             "long_name": f"{name} bin centre"}),
+            "bin_lower": ("bin", edges[:-1], {"units": units}),
+            "bin_upper": ("bin", edges[1:], {"units": units}),
+        }, attrs={"units": "1", "long_name": f"fruit per {name} bin", "n_fruit": values.size})
+        if ax is None and plot:
+            import matplotlib.pyplot as plt
+
+            ax = plt.gca()
+        if ax is not None:
+            from producedem.visual.scene import LABELS
+
+            ax.stairs(counts, edges, fill=True, color="tab:orange", alpha=0.9,
+                      label=f"simulated, n = {values.size}")
+            if values.size:
+                ax.axvline(values.mean(), color="tab:red", lw=2,
+                           label=f"mean {values.mean():.3g}")
+            ax.set_xlabel(LABELS.get(name, f"{name} [{units}]"))
+            ax.set_ylabel("fruit")
+            ax.legend(fontsize=7)
+        return out
+
+    # -- comparison with an experiment -----------------------------------------------------
+    def compare(self, experiment: str | Mapping) -> xr.Dataset:
+        """Simulated mean per fruit against an experiment's (and the thesis's) means.
+
+        Parameters
+        ----------
+        experiment : str or mapping
+            A case of :data:`producedem.validation.experiments.EXPERIMENTS` (``"drum-200"``,
+            ``"drum-400"``, ``"box-structured"``, ``"box-random"``: SPEC.md §8), or a mapping
+            ``{"bv": mm3, "ba": mm2, "bd": mm}`` (some keys may be left out), or a mapping
+            of source names to such mappings.
+
+        Returns
+        -------
+        xarray.Dataset
+            Along ``source`` (``simulated``, then ``experiment`` and, for a thesis case,
+            ``thesis simulation``): ``bv``, ``ba``, ``bd`` means with their units, and
+            ``bv_difference`` ... = 100 (simulated - source) / source [%].
+        """
+        from producedem.validation.experiments import (
+            QUANTITIES,
+            UNITS,
+            percent_difference,
+            reference_means,
+        )
+
+        refs = reference_means(experiment)
+        sources = ["simulated", *refs]
+        out = xr.Dataset(coords={"source": sources})
+        for q in QUANTITIES:
+            if not any(q in m for m in refs.values()):
+                continue
+            sim = float(np.nanmean(np.asarray(self._per_fruit(q).values, float)))
+            means = [sim] + [refs[s].get(q, np.nan) for s in refs]
+            diffs = [0.0] + [percent_difference(sim, refs[s][q]) if q in refs[s] else np.nan
+                             for s in refs]
+            out[q] = xr.DataArray(np.array(means, float), dims="source",
+                                  attrs={"units": UNITS[q], "long_name": f"mean {q} per fruit"})
+            out[f"{q}_difference"] = xr.DataArray(np.array(diffs, float), dims="source", attrs={
+                "units": "%", "long_name": f"simulated mean {q} relative to the source"})
+        out.attrs["n_fruit"] = int(self._ds.sizes.get("fruit", 0))
+        if isinstance(experiment, str):
+            out.attrs["experiment"] = str(experiment).replace("_", "-")
+        return out

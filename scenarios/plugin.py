@@ -5,6 +5,6 @@ from producedem.registry import hookimpl
 
 @hookimpl
 def producedem_scenarios():
-    from producedem.scenarios import drop_test, impact, settling_box
+    from producedem.scenarios import drop_test, equipment, impact, settling_box
 
-    return [drop_test.SCENARIO, impact.SCENARIO, settling_box.SCENARIO]
+    return [drop_test.SCENARIO, impact.SCENARIO, settling_box.SCENARIO, equipment.SCENARIO]

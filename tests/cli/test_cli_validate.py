@@ -1,0 +1,96 @@
+"""``producedem validate --quick``: the report's numbers are the results files' means."""
+
+import re
+
+import numpy as np
+import pytest
+
+from producedem.cli.main import main
+from producedem.results.recorder import open_results
+from producedem.validation import report
+from producedem.validation.experiments import EXPERIMENTS
+
+#: A tiny drum (the thesis's 1.0 m drum with six lifters, 200 mm deep, 3.5 rpm about y) built
+#: with the equipment scenario, so the test needs no drum scenario and stays small.
+TINY_DRUM = report.Case(
+    "drum-200", "equipment",
+    {"wall": [{"builtin": "rotating_drum", "depth": 0.2, "motion": "rotation",
+               "axis": [0, 1, 0], "rpm": 3.5}],
+     "n_fruit": 3, "max_pebbles": 20, "duration": 0.1, "fill_duration": 0.1,
+     "fill.lo": [-0.2, -0.1, -0.5], "fill.hi": [0.2, 0.1, -0.3]},
+    "tiny drum", "drum-200")
+DROP = report.Case("drop-plate-0.1", "drop-test",
+                   {"target": "plate", "height": 0.1, "representation": "sphere"},
+                   "drop test", group="drop")
+
+
+def _rows(text: str, first: str) -> list[list[str]]:
+    return [[c.strip() for c in line.strip("|").split("|")]
+            for line in text.splitlines() if line.startswith(f"| {first} |")]
+
+
+def _num(cell: str) -> float:
+    return float(cell.replace("+", ""))
+
+
+def test_quick_report_matches_the_results_files(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(report, "cases", lambda quick=False: [DROP, TINY_DRUM])
+    out = tmp_path / "val"
+    assert main(["validate", "--quick", "--quiet", "--output-dir", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "[1/2] drop-plate-0.1" in err and "[2/2] drum-200: done" in err
+    text = (out / "report.md").read_text()
+    assert f"`producedem validate --quick --output-dir {out} --quiet`" in text
+    assert "not comparable with the thesis" in text
+
+    drum = open_results(out / "drum-200.nc", load=True)
+    rows = {r[1]: r for r in _rows(text, "drum-200")}
+    exp = EXPERIMENTS["drum-200"]
+    for q, label in (("bv", "BV [mm3]"), ("ba", "BA [mm2]"), ("bd", "BD [mm]")):
+        mean = float(np.mean(drum[q].values))
+        row = rows[label]
+        tol = 0.051 if q != "bd" else 0.0051  # one unit in the last printed decimal
+        assert _num(row[2]) == pytest.approx(mean, abs=tol)
+        assert _num(row[3]) == exp.experiment[q]
+        assert _num(row[4]) == pytest.approx(100 * (mean - exp.experiment[q]) /
+                                             exp.experiment[q], abs=0.051)
+        assert _num(row[5]) == exp.thesis_simulation[q]
+        assert _num(row[6]) == pytest.approx(100 * (mean - exp.thesis_simulation[q]) /
+                                             exp.thesis_simulation[q], abs=0.051)
+
+    drop = open_results(out / "drop-plate-0.1.nc", load=True)
+    [row] = _rows(text, "0.1")
+    for cell, q in zip(row[1:], ("peak_force", "bv", "ba", "bd"), strict=True):
+        assert _num(cell) == pytest.approx(float(drop[q].values[0]), abs=0.051)
+
+    # the runs table has each case's command and run time
+    [drum_run] = _rows(text, "drum-200")[-1:]
+    assert drum_run[1].startswith("`producedem run equipment") and drum_run[2] == "3"
+    assert re.fullmatch(r"\d+\.\d", drum_run[4])
+
+    import matplotlib.image as mpimg
+
+    pngs = sorted(out.glob("*.png"))
+    assert {p.name for p in pngs} == {"means.png", "drop_tests.png", "drum-200_histograms.png"}
+    for p in pngs:
+        assert f"]({p.name})" in text
+        img = mpimg.imread(p)[..., :3]
+        assert img.std() > 0.05, p.name  # drawn on, not a blank canvas
+
+
+def test_unknown_case_is_refused(tmp_path, capsys):
+    assert main(["validate", "--quick", "--only", "drum-300", "--output-dir",
+                 str(tmp_path)]) == 2
+    assert "unknown validation case(s) 'drum-300'" in capsys.readouterr().err
+
+
+def test_quick_cases_use_the_plugin_defaults():
+    # --quick only shrinks counts and times; a case sets nothing else but what defines it
+    quick = {c.name: c for c in report.cases(quick=True)}
+    full = {c.name: c for c in report.cases(quick=False)}
+    assert set(full) - set(quick) == {"drop-plate-0.05", "drop-plate-0.2"}
+    assert full["drum-400"].parameters == {"depth": 0.4}
+    assert full["box-random-sphere"].parameters == {"packing": "random",
+                                                    "representation": "sphere"}
+    assert report._given(full["drum-200"], ["depth", "n_fruit", "duration"], True) == {
+        "depth": 0.2, "n_fruit": 6, "duration": 0.3}

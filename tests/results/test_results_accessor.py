@@ -86,6 +86,18 @@ def test_histogram_draws_on_the_given_axes():
     assert mean.get_xdata()[0] == pytest.approx(2.0)
 
 
+def test_histogram_plot_true_draws_on_pyplots_current_axes():
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure()
+    try:
+        _synthetic().producedem.histogram("bv", bins=3, plot=True)
+        [stairs] = plt.gca().patches
+        np.testing.assert_allclose(stairs.get_data().values, [3, 1, 1])
+    finally:
+        plt.close(fig)
+
+
 def test_compare_with_a_thesis_case_and_a_dict():
     ds = _synthetic()
     c = ds.producedem.compare("drum-200")

@@ -6,6 +6,7 @@ type, the kind of contact and a wall's surface material (with the fallback to th
 """
 
 from producedem.materials.base import PairContact, ProduceType, SizeDistribution, SurfaceMaterial
+from producedem.materials.distributions import Distribution, Proportional
 from producedem.materials.resolve import (
     override_produce,
     pair_contact,
@@ -13,5 +14,6 @@ from producedem.materials.resolve import (
     with_overrides,
 )
 
-__all__ = ["PairContact", "ProduceType", "SizeDistribution", "SurfaceMaterial",
-           "override_produce", "pair_contact", "resolve_pair_contact", "with_overrides"]
+__all__ = ["Distribution", "PairContact", "Proportional", "ProduceType", "SizeDistribution",
+           "SurfaceMaterial", "override_produce", "pair_contact", "resolve_pair_contact",
+           "with_overrides"]

@@ -48,6 +48,10 @@ class ProduceType:
     proximity_radius: float = 7.5e-3  # m, thesis 5.4
     reference: str = ""
     provisional: bool = False
+    #: Fruit-to-fruit spread of contact parameters, ``{"wall.E_star": Distribution, ...}``
+    #: (``producedem.materials.distributions``); used only by runs with ``parameters = "drawn"``
+    #: (``docs/variability.md``). Empty: every fruit has the mean values.
+    variability: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

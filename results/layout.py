@@ -29,6 +29,19 @@ FRUIT_RESULT = {
     "peak_force": Variable(("fruit",), "N", "largest normal force on the fruit"),
 }
 
+#: Contact parameters drawn per fruit (runs with ``parameters = "drawn"``, issue 10,
+#: ``producedem.variability``): ``drawn_<kind>_<name>``, the fruit's value of that contact
+#: parameter (a ``produce`` value is that of a pair of two fruit like this one).
+DRAWN = {
+    f"drawn_{kind}_{name}": Variable(("fruit",), unit, f"{label} of the fruit's {kind} contact, "
+                                     "drawn for this fruit")
+    for kind in ("wall", "produce", "impactor")
+    for name, unit, label in (("E_star", "Pa", "effective Young's modulus E*"),
+                              ("G_star", "Pa", "effective shear modulus G*"),
+                              ("c_n", "s", "damping constant c_n (eq 3.3)"),
+                              ("friction", "1", "friction coefficient"))
+}
+
 MESH = {
     "vertex_xyz": Variable(("vertex", "xyz"), "m", "fruit surface vertex, body frame"),
     "vertex_fruit": Variable(("vertex",), "1", "fruit owning the vertex", "i8"),

@@ -18,6 +18,7 @@ import numpy as np
 import trimesh
 import xarray as xr
 
+from producedem.core.errors import ParameterError
 from producedem.results import layout
 from producedem.results.bruises import apply_overlap
 from producedem.results.writers import writer_for
@@ -49,11 +50,18 @@ class RunRecorder:
         Global attributes: configuration, versions, seed (see ``results.provenance``).
     checkpoint_every : int
         Samples between checkpoints.
+    fruit_values : mapping, optional
+        Extra per-fruit variables declared in ``layout.DRAWN`` (name -> (n_fruit,) values),
+        e.g. ``producedem.variability.FruitParameters.result_variables()``.
+    ledger_transform : callable, optional
+        ``rows -> rows`` applied to the ledger rows in :meth:`finish` before the overlap step,
+        e.g. the random damage split of ``producedem.variability.split.ledger_split``.
     """
 
     def __init__(self, path: str | Path, fruits: Sequence[Fruit],
                  walls: Sequence[trimesh.Trimesh] = (), attrs: Mapping | None = None,
-                 checkpoint_every: int = 10, damage_sets: Sequence = ()) -> None:
+                 checkpoint_every: int = 10, damage_sets: Sequence = (),
+                 fruit_values: Mapping | None = None, ledger_transform=None) -> None:
         self.path = Path(path)
         self.fruits = list(fruits)
         self.walls = list(walls)
@@ -63,6 +71,12 @@ class RunRecorder:
         self._bodies = np.array([f.body for f in self.fruits], dtype=np.int64)
         self._peak = np.zeros(len(self.fruits))
         self._writer = None  # opened by start() or resume()
+        self.fruit_values = dict(fruit_values or {})
+        unknown = sorted(set(self.fruit_values) - set(layout.DRAWN))
+        if unknown:
+            raise ParameterError(f"fruit_values {unknown} are not allowed; allowed: the names "
+                                 "declared in producedem.results.layout.DRAWN")
+        self.ledger_transform = ledger_transform
         self._samples = 0
 
     # -- creation and resume ---------------------------------------------------------------
@@ -86,6 +100,8 @@ class RunRecorder:
             w.define(name, var, data=static[name], coordinate=False)
         for name, var in layout.FRUIT_RESULT.items():
             w.define(name, var)
+        for name, values in self.fruit_values.items():
+            w.define(name, layout.DRAWN[name], data=np.asarray(values, float), coordinate=False)
         vx, vf, fv, ff, off = [], [], [], [], 0
         for i, x in enumerate(f):
             vx.append(np.asarray(x.mesh.vertices))
@@ -242,6 +258,8 @@ class RunRecorder:
         """Apply the bruise-overlap strategy, write the per-fruit results, close the file and
         return the Dataset (loaded into memory)."""
         rows = self._ledger_rows(sim)
+        if self.ledger_transform is not None:
+            rows = self.ledger_transform(rows)
         res = apply_overlap(overlap, [f.mesh for f in self.fruits], rows["fruit"],
                             rows["local"], rows["bv"], rows["ba"], rows["bd"])
         self._write_ledger(rows, res.row_bv_after, res.row_ba_after)

@@ -173,6 +173,15 @@ def produce_parameters():
                   description="bruise-overlap strategy: facet, lens, none"),
         Parameter("max_overlap", "-", 0.2, low=0.0, low_open=True, high=1.0,
                   description="overlap (fraction of the body radius) that stops the run"),
+        # Biological variability (issue 10, producedem.variability, docs/variability.md).
+        Parameter("parameters", "-", "mean", type=str, choices=("mean", "drawn"),
+                  description="contact parameters: the produce's means, or drawn per fruit "
+                              "from its declared spread"),
+        Parameter("damage_split", "-", "equal", type=str, choices=("equal", "random"),
+                  description="share of a produce-produce bruise per fruit: halves (thesis) "
+                              "or a Beta-distributed fraction per contact"),
+        Parameter("split_beta", "-", 2.0, low=0.0, low_open=True, high=1000.0,
+                  description="shape a of the symmetric Beta(a, a) of the random split"),
     ]
     for kind in MATERIAL_KINDS:
         for name, unit in MATERIAL_VALUES:
@@ -268,12 +277,19 @@ def random_quaternions(rng: np.random.Generator, n: int) -> np.ndarray:
 
 
 def add_fruits(sim, produce: ProduceType, templates: Sequence[BodyTemplate], positions,
-               orientations, poses=None) -> list:
+               orientations, poses=None, materials: Sequence[str] | None = None) -> list:
     """Add one free body per template at ``positions`` [m] / ``orientations`` (or at the
-    settled ``poses`` of a filling run); returns the results' Fruit records."""
+    settled ``poses`` of a filling run); returns the results' Fruit records.
+
+    ``materials`` (one name per template) gives each fruit its own material, as
+    ``producedem.variability.FruitParameters.materials`` does for drawn parameters; default
+    the produce's one material.
+    """
     from producedem.results.recorder import Fruit
 
     pm = produce_material(produce)
+    if materials is not None and len(materials) != len(templates):
+        raise ParameterError(f"materials: {len(materials)} names for {len(templates)} fruit")
     fruits = []
     for k, t in enumerate(templates):
         if poses is not None:
@@ -282,6 +298,7 @@ def add_fruits(sim, produce: ProduceType, templates: Sequence[BodyTemplate], pos
         else:
             pos, q, v, w = positions[k], orientations[k], (0, 0, 0), (0, 0, 0)
         body = sim.add_clump(pos, t.pebbles, t.mass, t.inertia, t.r_eq, orientation=q,
-                             material=pm, velocity=v, angular_velocity=w)
+                             material=pm if materials is None else materials[k],
+                             velocity=v, angular_velocity=w)
         fruits.append(Fruit(body, produce.name, t.diameter, t.mass, t.mesh, len(t.pebbles)))
     return fruits

@@ -34,7 +34,13 @@ when the contact formed): c_n = 0 for V_i <= 0.13 m/s; 0.009 V_i - 0.0011 for
 
 from __future__ import annotations
 
-from producedem.materials import PairContact, ProduceType, SizeDistribution
+from producedem.materials import (
+    Distribution,
+    PairContact,
+    ProduceType,
+    Proportional,
+    SizeDistribution,
+)
 
 REFERENCE = ("Scheffler, O.C., A Discrete Element Model (DEM) for Predicting Apple Damage "
              "during Handling, thesis, Stellenbosch University: table 5.1, eq 3.3 and 3.5, "
@@ -121,6 +127,38 @@ IMPACTOR_CONTACT = PairContact(
 )
 """Apple struck by the 39 mm aluminium sphere: the wall laws, table 4.1 damage."""
 
+# -- fruit-to-fruit spread (thesis table 3.1: mean and 1 SD of 30 impacts per contact kind) ---
+#: E* [Pa], table 3.1 "mean equivalent elastic modulus": the thesis converted each test's k_n
+#: with that test's radius of curvature (eq 2.3); the k_n row (675 +- 236 and 365 +- 143
+#: kN/m^1.5) has the same relative spread (docs/variability.md).
+WALL_E_STAR_SD = 0.99e6
+PAIR_E_STAR_SD = 0.87e6
+#: c_n [s], table 3.1 "mean effective damping constant" (x 1e-3).
+WALL_C_N_SD = 1.69e-3
+PAIR_C_N_MEAN = 3.50e-3
+PAIR_C_N_SD = 2.08e-3
+#: Truncation: moduli within [0.2 mean, mean + 3 SD] (a fifth of the mean modulus already gives
+#: 1.9 times the mean overlap, and keeps a soft fruit from stopping the run at max_overlap);
+#: damping constants within [0, mean + 3 SD] (c_n < 0 would add energy).
+VARIABILITY_SOURCE = "thesis table 3.1 (mean +- 1 SD of 30 tests); G* follows E* (eq 3.4)"
+
+
+def _normal(mean: float, sd: float, low: float) -> Distribution:
+    return Distribution("normal", mean=mean, sd=sd, low=low, high=mean + 3.0 * sd,
+                        source=VARIABILITY_SOURCE)
+
+
+VARIABILITY = {
+    "wall.E_star": _normal(WALL_E_STAR, WALL_E_STAR_SD, 0.2 * WALL_E_STAR),
+    "wall.G_star": Proportional("wall.E_star"),
+    "wall.c_n": _normal(WALL_C_N, WALL_C_N_SD, 0.0),
+    "produce.E_star": _normal(PAIR_E_STAR, PAIR_E_STAR_SD, 0.2 * PAIR_E_STAR),
+    "produce.G_star": Proportional("produce.E_star"),
+    # Apple-apple c_n follows eq 3.5; a fruit's draw scales eq 3.5 by c_n / 3.50e-3 s.
+    "produce.c_n": _normal(PAIR_C_N_MEAN, PAIR_C_N_SD, 0.0),
+}
+"""Per-fruit spread used by runs with ``parameters = "drawn"`` (docs/variability.md)."""
+
 APPLE = ProduceType(
     name="apple",
     description="Golden Delicious apple, the thesis's calibrated contact and damage model",
@@ -131,5 +169,6 @@ APPLE = ProduceType(
     shape_params={},
     proximity_radius=PROXIMITY_RADIUS,
     reference=REFERENCE,
+    variability=VARIABILITY,
 )
 """The ``apple`` produce type (SPEC.md §2)."""

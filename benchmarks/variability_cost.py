@@ -1,0 +1,124 @@
+"""Per-step cost of drawn per-fruit parameters against mean parameters (issue 10).
+
+A clump scene (apple clumps falling into a closed box of six planes and settling) is built
+twice from the same seed: with the produce's mean parameters (one ``produce:apple`` material)
+and with ``parameters = "drawn"`` (one material per fruit, ``n (n - 1) / 2`` fruit-fruit pairs
+and ``n`` fruit-wall pairs). Both take the same steps; the script prints the set-up times
+(``set_pair`` calls, ``prepare`` = ``_finalize_pairs`` + ``stable_dt`` + kernel load + lists)
+and the per-step cost. Run it alone on the machine:
+
+    /work/venv/bin/python benchmarks/variability_cost.py --fruit 50 --pebbles 40 --steps 3000
+
+The same builder makes the small scenes of ``tests/variability``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from producedem.core.simulation import Simulation
+from producedem.scenarios.scene import (
+    add_fruits,
+    configure_pairs,
+    diameters,
+    produce_templates,
+    random_quaternions,
+)
+
+
+def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
+              representation: str = "clump", dt: float | None = None,
+              identical: bool = False):
+    """A Simulation with ``n_fruit`` apples on a lattice in a closed box, and its draws.
+
+    Returns ``(sim, fruits, draws)``; ``draws`` is None for mean parameters. ``identical``
+    (with ``drawn``) keeps one material per fruit and per pair but sets every factor to 1: the
+    same physics as the mean run, so only the cost of the per-fruit lookup differs.
+    """
+    from producedem.registry import get_registry
+    from producedem.variability import configure_fruit_pairs, draw_fruit_parameters
+
+    produce = get_registry().get("produce", "apple")
+    d = diameters(produce, n_fruit, seed)
+    templates = produce_templates(produce, d, representation, seed, n_shapes=2,
+                                  max_pebbles=max_pebbles)
+    spacing = 1.01 * float(max(np.max(np.linalg.norm(t.pebbles[:, :3], axis=1)
+                                      + t.pebbles[:, 3]) for t in templates)) * 2
+    per_row = max(1, math.ceil(n_fruit ** (1 / 3)))
+    idx = np.arange(n_fruit)
+    pos = np.column_stack([idx % per_row, (idx // per_row) % per_row,
+                           idx // (per_row * per_row)]) * spacing
+    lo = -0.5 * spacing * np.ones(3)
+    hi = lo + spacing * np.array([per_row, per_row, math.ceil(n_fruit / per_row ** 2) + 1])
+    sim = Simulation(dt=dt, max_impact_speed=1.0)
+    rng = np.random.default_rng(seed)
+    q = random_quaternions(rng, n_fruit)
+    draws = None
+    if drawn:
+        draws = draw_fruit_parameters(produce, n_fruit, seed)
+        if identical:
+            draws = dataclasses.replace(
+                draws, factors={k: np.ones_like(v) for k, v in draws.factors.items()})
+        configure_fruit_pairs(sim, produce, draws, walls=(None,), reduction="proximity")
+        fruits = add_fruits(sim, produce, templates, pos, q, materials=draws.materials)
+    else:
+        configure_pairs(sim, produce, walls=(None,), reduction="proximity")
+        fruits = add_fruits(sim, produce, templates, pos, q)
+    for k in range(3):
+        e = np.zeros(3)
+        e[k] = 1.0
+        sim.add_plane(lo, e, material="wall:default")
+        sim.add_plane(hi, -e, material="wall:default")
+    return sim, fruits, draws
+
+
+def measure(n_fruit: int, max_pebbles: int, steps: int, seed: int, mode: str,
+            dt: float, settle: float) -> dict:
+    t0 = time.perf_counter()
+    sim, _, _ = box_scene(n_fruit, max_pebbles, seed, mode != "mean", dt=dt,
+                          identical=mode == "identical")
+    t1 = time.perf_counter()
+    sim.prepare()
+    t2 = time.perf_counter()
+    # settle first (the fruit fall onto each other), so that the timed steps have contacts
+    sim.run(duration=settle) if settle > 0 else sim.run(steps=200)
+    t3 = time.perf_counter()
+    sim.run(steps=steps)
+    t4 = time.perf_counter()
+    c = sim.contacts()
+    return {"pairs": len(sim._pairs), "build_s": t1 - t0, "prepare_s": t2 - t1,
+            "compile_s": sim.timings["compile"], "settle_s": t3 - t2,
+            "per_step_us": (t4 - t3) / steps * 1e6, "dt": sim.dt,
+            "contacts": int(len(c["id"])), "acting": int(c["acting"].sum())}
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fruit", type=int, default=50)
+    ap.add_argument("--pebbles", type=int, default=40)
+    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--dt", type=float, default=2e-5, help="fixed step [s], the same for both")
+    ap.add_argument("--rounds", type=int, default=2, help="alternating rounds of both")
+    ap.add_argument("--settle", type=float, default=0.3,
+                    help="simulated settling [s] before the timed steps")
+    a = ap.parse_args(argv)
+    best: dict[str, float] = {}
+    for r in range(a.rounds):
+        for mode in ("mean", "identical", "drawn"):
+            m = measure(a.fruit, a.pebbles, a.steps, a.seed, mode, a.dt, a.settle)
+            best[mode] = min(best.get(mode, math.inf), m["per_step_us"])
+            print(f"round {r} {mode:9s}: {m['pairs']:5d} pairs, "
+                  f"build {m['build_s']:.2f} s, prepare {m['prepare_s']:.2f} s, settle "
+                  f"{m['settle_s']:.1f} s, {m['contacts']} contacts ({m['acting']} acting), "
+                  f"{m['per_step_us']:.1f} us/step (dt {m['dt']:.3g} s)", flush=True)
+    print("fastest round: " + ", ".join(f"{k} {v:.1f} us/step" for k, v in best.items()))
+
+
+if __name__ == "__main__":
+    main()

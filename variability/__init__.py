@@ -1,0 +1,36 @@
+"""Biological variability (issue 10): per-fruit parameters, random damage split, repeats.
+
+- :mod:`~producedem.variability.draws`: each fruit's contact parameters drawn from the
+  produce's declared spread (``ProduceType.variability``), one material per fruit and the
+  combined fruit-fruit pairs (:func:`draw_fruit_parameters`, :func:`configure_fruit_pairs`);
+- :mod:`~producedem.variability.split`: the ``equal`` or ``random`` share of a produce-produce
+  bruise per fruit, applied to the ledger before the overlap step;
+- :mod:`~producedem.variability.statistics`: per-fruit and per-run statistics with bootstrap
+  confidence intervals and the discard fraction;
+- :mod:`~producedem.variability.repeats`: :func:`repeat`, N seeds of one configuration;
+- :mod:`~producedem.variability.report`: the validation report's variability section.
+
+See ``docs/variability.md``.
+"""
+
+from producedem.variability.draws import (
+    FruitParameters,
+    combine_factors,
+    configure_fruit_pairs,
+    draw_fruit_parameters,
+    fruit_material,
+)
+from producedem.variability.repeats import repeat
+from producedem.variability.split import ledger_split, split_rows
+from producedem.variability.statistics import (
+    DISCARD_AREA,
+    bootstrap_ci,
+    discard_fraction,
+    summary,
+    variability_statistics,
+)
+
+__all__ = ["DISCARD_AREA", "FruitParameters", "bootstrap_ci", "combine_factors",
+           "configure_fruit_pairs", "discard_fraction", "draw_fruit_parameters",
+           "fruit_material", "ledger_split", "repeat", "split_rows", "summary",
+           "variability_statistics"]

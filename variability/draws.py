@@ -1,0 +1,259 @@
+"""Per-fruit contact parameters drawn from the produce's declared spread, and the pairs they make.
+
+Every fruit ``k`` of a run with ``parameters = "drawn"`` gets its own material
+``produce:<name>#k`` and, for every parameter its produce type declares in
+:attr:`~producedem.materials.ProduceType.variability`, a *factor* ``f_k = x_k / mean(x)`` where
+``x_k`` is drawn from the declared distribution (so factors average 1). The Simulation gets one
+material pair per fruit-wall and per fruit-fruit combination, with the produce type's (possibly
+overridden or scaled) parameters multiplied by (docs/variability.md):
+
+- fruit-wall, fruit-impactor: the fruit's own factor of that kind;
+- fruit-fruit: the two fruits' factors combined by the effective-property rules of SPEC.md §1:
+  moduli ``E*``, ``G*`` harmonically, ``1/E*_ab = 1/(2 E_a) + 1/(2 E_b)`` (the pair value of two
+  identical fruit is the fruit's own value), damping constants ``c_n`` and friction
+  arithmetically, ``c_ab = (c_a + c_b)/2``.
+
+A factor on ``c_n`` also scales eq 3.5's slope, intercept and cap (the same parameter group as
+``scale.c_n`` of the scenarios), so a velocity-dependent apple-apple damping keeps its shape.
+The kernel already looks parameters up per material pair, so there is no per-contact cost.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from producedem.core.errors import ParameterError
+from producedem.materials import PairContact, ProduceType
+from producedem.materials.distributions import Distribution, Proportional
+from producedem.materials.resolve import KINDS, pair_contact, with_overrides
+
+#: Stream tag of the per-fruit draws in the run's seed sequence (sizes, shapes and positions use
+#: the seed directly, so drawn and mean runs of one seed have the same fruit in the same places).
+DRAW_STREAM = 0x5EED_F00D
+
+#: How two fruits' factors of a parameter combine in a fruit-fruit contact (SPEC.md §1).
+HARMONIC = ("E_star", "G_star")
+ARITHMETIC = ("c_n", "friction")
+
+#: Law parameters moved by a factor on the named parameter (as ``scale.*`` of the scenarios:
+#: eq 3.5's coefficients move with ``c_n``).
+GROUPS = {"E_star": ("E_star",), "G_star": ("G_star",),
+          "c_n": ("c_n", "slope", "intercept", "c_n_max"), "friction": ("friction",)}
+
+#: Units of the per-fruit values written to the results (results/layout.py ``DRAWN``).
+UNITS = {"E_star": "Pa", "G_star": "Pa", "c_n": "s", "friction": "1"}
+
+
+def fruit_material(produce: ProduceType, k: int) -> str:
+    """Material name of fruit ``k`` in a drawn run."""
+    return f"produce:{produce.name}#{int(k)}"
+
+
+def _split_key(key: str) -> tuple[str, str]:
+    kind, _, name = key.partition(".")
+    if kind not in KINDS or name not in GROUPS:
+        raise ParameterError(
+            f"variability key {key!r} is not allowed; allowed: '<kind>.<name>' with kind one of "
+            + ", ".join(map(repr, KINDS)) + " and name one of " + ", ".join(map(repr, GROUPS)))
+    return kind, name
+
+
+def _resolve_links(variability: Mapping) -> dict[str, str]:
+    """Each declared key -> the key whose distribution it draws from (itself, or its link)."""
+    source = {}
+    for key, decl in variability.items():
+        _split_key(key)
+        if isinstance(decl, Distribution):
+            source[key] = key
+        elif isinstance(decl, Proportional):
+            target = variability.get(decl.to)
+            if not isinstance(target, Distribution):
+                raise ParameterError(f"variability {key!r} follows {decl.to!r}, which is not "
+                                     "declared as a Distribution")
+            source[key] = decl.to
+        else:
+            raise ParameterError(f"variability {key!r} = {decl!r} is not allowed; allowed: a "
+                                 "Distribution or a Proportional")
+    return source
+
+
+@dataclass(frozen=True)
+class FruitParameters:
+    """The drawn parameters of a run's fruit.
+
+    Attributes
+    ----------
+    produce : ProduceType
+        The produce type the means come from (overrides and scalings applied).
+    materials : tuple of str
+        Material name per fruit (pass to ``add_fruits(..., materials=...)``).
+    factors : dict of str to ndarray
+        ``"wall.E_star"`` -> (n,) factor per fruit on the produce type's value [-].
+    values : dict of str to ndarray
+        ``"wall.E_star"`` -> (n,) the fruit's value in the parameter's SI unit: the produce
+        type's value times the factor (a ``produce.*`` value is what a pair of two fruit like
+        this one would have; for eq 3.5's velocity-dependent c_n the factor times the declared
+        mean, e.g. 3.50e-3 s for apples).
+    seed : int
+        The run seed the draws come from.
+    """
+
+    produce: ProduceType
+    materials: tuple[str, ...]
+    factors: dict
+    values: dict
+    seed: int
+
+    @property
+    def n(self) -> int:
+        return len(self.materials)
+
+    def result_variables(self) -> dict[str, np.ndarray]:
+        """Per-fruit values by results variable name (``drawn_wall_E_star``, ...)."""
+        return {"drawn_" + key.replace(".", "_"): v for key, v in self.values.items()}
+
+
+def _velocity_dependent(contact: PairContact) -> bool:
+    return bool(contact.normal_params.get("velocity_dependent", False))
+
+
+def _base_value(contact: PairContact, name: str) -> float | None:
+    """The contact's value of ``name``, None for eq 3.5's c_n or a parameter it lacks."""
+    params = {**contact.normal_params, **contact.tangential_params}
+    if name == "c_n" and _velocity_dependent(contact):
+        return None
+    return float(params[name]) if name in params else None
+
+
+def draw_fruit_parameters(produce: ProduceType, n: int, seed: int) -> FruitParameters:
+    """Draw every declared parameter for ``n`` fruit from the run seed ``seed``.
+
+    Fruit ``k`` draws from its own stream ``SeedSequence([seed, DRAW_STREAM, k])`` in the sorted
+    order of the declared keys, so its values do not depend on how many fruit the run has.
+    A produce type without declarations gives factors of 1 (every fruit at the mean).
+
+    Raises
+    ------
+    ParameterError
+        A declaration whose key is not ``<kind>.<E_star|G_star|c_n|friction>``, a link to an
+        undeclared parameter, or a parameter the produce's contact of that kind does not have.
+    """
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 0:
+        raise ParameterError(f"number of fruit n = {n!r} must be an integer >= 0")
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ParameterError(f"seed = {seed!r} must be an integer >= 0")
+    variability = dict(produce.variability)
+    source = _resolve_links(variability)
+    drawn_keys = sorted(k for k in variability if source[k] == k)
+    raw = {key: np.empty(int(n)) for key in drawn_keys}
+    for k in range(int(n)):
+        rng = np.random.default_rng(np.random.SeedSequence([int(seed), DRAW_STREAM, k]))
+        for key in drawn_keys:
+            raw[key][k] = variability[key].draw(rng, 1)[0]
+    factors, values = {}, {}
+    for key in sorted(variability):
+        kind, name = _split_key(key)
+        dist = variability[source[key]]
+        f = raw[source[key]] / dist.reference
+        contact = pair_contact(produce, kind)
+        base = _base_value(contact, name)
+        if base is None and not (name == "c_n" and _velocity_dependent(contact)):
+            declared = sorted({**contact.normal_params, **contact.tangential_params})
+            raise ParameterError(f"variability {key!r}: produce {produce.name!r}'s {kind!r} "
+                                 f"contact has no {name!r}; it has: " + ", ".join(declared))
+        factors[key] = f
+        # eq 3.5's c_n has no single value: record the factor times the declared mean (table
+        # 3.1's 3.50e-3 s for apples), so recorded values average to it as the others do.
+        nominal = dist.mean if math.isfinite(dist.mean) else dist.reference
+        values[key] = f * (base if base is not None else nominal)
+    materials = tuple(fruit_material(produce, k) for k in range(int(n)))
+    return FruitParameters(produce, materials, factors, values, int(seed))
+
+
+def _harmonic(a, b):
+    return 2.0 / (1.0 / a + 1.0 / b)
+
+
+def combine_factors(name: str, fa: float, fb: float) -> float:
+    """The pair factor of two fruit with factors ``fa``, ``fb`` on parameter ``name``.
+
+    Moduli combine harmonically (SPEC.md §1: ``E* = ((1-nu^2)/E1 + (1-nu^2)/E2)^-1``; with the
+    per-fruit value ``E_k = E_k,apparent / (2 (1 - nu^2))`` that is ``1/E*_ab = 1/(2 E_a) +
+    1/(2 E_b)``, likewise ``G*`` with ``(2 - nu)``); damping constants and friction
+    arithmetically (a damping time of the pair, docs/variability.md).
+    """
+    if name in HARMONIC:
+        return float(_harmonic(fa, fb))
+    if name in ARITHMETIC:
+        return 0.5 * (float(fa) + float(fb))
+    raise ParameterError(f"no combination rule for {name!r}; rules exist for: "
+                         + ", ".join(HARMONIC + ARITHMETIC))
+
+
+def scaled_contact(contact: PairContact, factors: Mapping[str, float]) -> PairContact:
+    """``contact`` with each law parameter of ``GROUPS[name]`` multiplied by ``factors[name]``
+    (parameters the laws do not have are left out; booleans are never scaled)."""
+    normal, tangential = {}, {}
+    for name, f in factors.items():
+        for p in GROUPS[name]:
+            for src, dst in ((contact.normal_params, normal),
+                             (contact.tangential_params, tangential)):
+                if p in src and not isinstance(src[p], bool):
+                    dst[p] = float(src[p]) * float(f)
+    return with_overrides(contact, normal, tangential)
+
+
+def _kind_factors(draws: FruitParameters, kind: str, k: int) -> dict[str, float]:
+    return {key.partition(".")[2]: float(f[k]) for key, f in draws.factors.items()
+            if key.partition(".")[0] == kind}
+
+
+def configure_fruit_pairs(sim, produce: ProduceType, draws: FruitParameters,
+                          walls: Sequence[str | None] = (None,), impactor: bool = False,
+                          reduction: str = "proximity", proximity_radius: float | None = None,
+                          registry=None) -> list[tuple[str, str]]:
+    """:func:`producedem.scenarios.scene.configure_pairs` for fruit with drawn parameters.
+
+    Sets one material pair per fruit pair (``n (n - 1) / 2``), per fruit and wall material and,
+    with ``impactor``, per fruit and the impactor. The fruit must be added with
+    ``add_fruits(..., materials=draws.materials)``. Returns the plugins used.
+    """
+    from producedem.scenarios.scene import IMPACTOR_MATERIAL, _set, wall_material
+
+    if registry is None:
+        from producedem.registry import get_registry
+
+        registry = get_registry()
+    if draws.produce.name != produce.name:
+        raise ParameterError(f"draws were made for produce {draws.produce.name!r}, not "
+                             f"{produce.name!r}")
+    red_params = {}
+    if reduction == "proximity":
+        red_params = {"radius": produce.proximity_radius if proximity_radius is None
+                      else float(proximity_radius)}
+    used = [("produce", produce.name)]
+    mats = draws.materials
+    pp = pair_contact(produce, "produce")
+    for a in range(draws.n):
+        fa = _kind_factors(draws, "produce", a)
+        for b in range(a + 1, draws.n):
+            fb = _kind_factors(draws, "produce", b)
+            pair = {name: combine_factors(name, fa[name], fb[name]) for name in fa}
+            used += _set(sim, mats[a], mats[b], scaled_contact(pp, pair), reduction, red_params)
+    others = []
+    for name in dict.fromkeys(walls):
+        material = registry.get("material", name) if name else None
+        if name:
+            used.append(("material", name))
+        others.append((wall_material(name), "wall", pair_contact(produce, "wall", material)))
+    if impactor:
+        others.append((IMPACTOR_MATERIAL, "impactor", pair_contact(produce, "impactor")))
+    for a in range(draws.n):
+        for mat, kind, contact in others:
+            used += _set(sim, mats[a], mat, scaled_contact(contact, _kind_factors(draws, kind, a)),
+                         reduction, red_params)
+    return sorted(set(used))

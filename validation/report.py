@@ -110,7 +110,8 @@ def _given(case: Case, declared: Sequence[str], quick: bool) -> dict:
 
 
 def run_case(case: Case, output_dir: Path, quick: bool, progress: bool) -> Outcome:
-    """Run one case into ``output_dir/<name>.nc``; failures are recorded, not raised."""
+    """Run one case into ``output_dir/<name>.nc``; failures are recorded (and a traceback of an
+    unexpected one printed), not raised, so one broken case does not stop a long validation."""
     from producedem.registry import get_registry
     from producedem.scenarios.config import scenario_parameters
 
@@ -133,6 +134,11 @@ def run_case(case: Case, output_dir: Path, quick: bool, progress: bool) -> Outco
         out.runtime = time.perf_counter() - t0
     except ProducedemError as exc:
         out.error = f"{type(exc).__name__}: {exc}"
+    except Exception as exc:  # one broken case must not lose hours of the others
+        import traceback
+
+        out.error = f"{type(exc).__name__}: {exc} (a bug: please report it)"
+        traceback.print_exc(file=sys.stderr)
     return out
 
 

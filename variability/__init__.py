@@ -8,7 +8,9 @@
 - :mod:`~producedem.variability.statistics`: per-fruit and per-run statistics with bootstrap
   confidence intervals and the discard fraction;
 - :mod:`~producedem.variability.repeats`: :func:`repeat`, N seeds of one configuration;
-- :mod:`~producedem.variability.report`: the validation report's variability section.
+- :mod:`~producedem.variability.report`: the validation report's variability section;
+- :mod:`~producedem.variability.wiring`: :func:`configure_variability`, the one call a
+  scenario makes to honour the ``parameters`` / ``damage_split`` / ``split_beta`` parameters.
 
 See ``docs/variability.md``.
 """
@@ -29,8 +31,9 @@ from producedem.variability.statistics import (
     summary,
     variability_statistics,
 )
+from producedem.variability.wiring import Variability, configure_variability
 
-__all__ = ["DISCARD_AREA", "FruitParameters", "bootstrap_ci", "combine_factors",
-           "configure_fruit_pairs", "discard_fraction", "draw_fruit_parameters",
-           "fruit_material", "ledger_split", "repeat", "split_rows", "summary",
-           "variability_statistics"]
+__all__ = ["DISCARD_AREA", "FruitParameters", "Variability", "bootstrap_ci", "combine_factors",
+           "configure_fruit_pairs", "configure_variability", "discard_fraction",
+           "draw_fruit_parameters", "fruit_material", "ledger_split", "repeat", "split_rows",
+           "summary", "variability_statistics"]

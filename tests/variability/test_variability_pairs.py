@@ -95,3 +95,26 @@ def test_drawn_run_writes_the_values_per_fruit_with_units(scene, tmp_path):
     assert ds["drawn_produce_c_n"].attrs["units"] == "s"
     assert np.allclose(ds["drawn_wall_E_star"].values, draws.values["wall.E_star"])
     assert np.all(np.isfinite(sim.positions))
+
+
+def test_configure_variability_follows_the_scenario_parameters():
+    from producedem.core.errors import ParameterError
+    from producedem.core.simulation import Simulation
+    from producedem.registry import get_registry
+    from producedem.variability import configure_variability
+
+    produce = get_registry().get("produce", "apple")
+    mean_sim = Simulation()
+    mean = configure_variability(mean_sim, produce, {"seed": 1}, 3)
+    assert mean.materials is None and mean.ledger_transform is None
+    assert mean.recorder_kwargs() == {"fruit_values": {}, "ledger_transform": None}
+    assert len(mean_sim._pairs) == 2  # produce-produce and produce-wall
+    drawn_sim = Simulation()
+    drawn = configure_variability(drawn_sim, produce, {"seed": 1, "parameters": "drawn",
+                                                       "damage_split": "random"}, 3)
+    assert drawn.materials == ("produce:apple#0", "produce:apple#1", "produce:apple#2")
+    assert len(drawn_sim._pairs) == 3 + 3  # three fruit pairs, three fruit-wall pairs
+    assert callable(drawn.ledger_transform)
+    assert "drawn_wall_E_star" in drawn.fruit_values
+    with pytest.raises(ParameterError, match="parameters"):
+        configure_variability(Simulation(), produce, {"parameters": "median"}, 3)

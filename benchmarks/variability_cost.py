@@ -1,13 +1,17 @@
 """Per-step cost of drawn per-fruit parameters against mean parameters (issue 10).
 
 A clump scene (apple clumps falling into a closed box of six planes and settling) is built
-twice from the same seed: with the produce's mean parameters (one ``produce:apple`` material)
-and with ``parameters = "drawn"`` (one material per fruit, ``n (n - 1) / 2`` fruit-fruit pairs
-and ``n`` fruit-wall pairs). Both take the same steps; the script prints the set-up times
-(``set_pair`` calls, ``prepare`` = ``_finalize_pairs`` + ``stable_dt`` + kernel load + lists)
-and the per-step cost. Run it alone on the machine:
+three times from the same seed: with the produce's mean parameters (one ``produce:apple``
+material), with one material per fruit but every factor 1 (``identical``: the mean run's
+physics, so only the per-fruit lookup differs) and with ``parameters = "drawn"`` (one material
+per fruit, ``n (n - 1) / 2`` fruit-fruit pairs and ``n`` fruit-wall pairs). Each settles, then
+the three are timed in interleaved blocks of steps (the machine is shared: drift then hits all
+three alike); the script prints the set-up times (``set_pair`` calls, ``prepare`` =
+``_finalize_pairs`` + ``stable_dt`` + kernel load + lists) and the minimum and median per-step
+cost:
 
-    /work/venv/bin/python benchmarks/variability_cost.py --fruit 50 --pebbles 40 --steps 3000
+    /work/venv/bin/python benchmarks/variability_cost.py --fruit 50 --pebbles 40 --steps 500 \
+        --rounds 10
 
 The same builder makes the small scenes of ``tests/variability``.
 """
@@ -33,7 +37,7 @@ from producedem.scenarios.scene import (
 
 def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
               representation: str = "clump", dt: float | None = None,
-              identical: bool = False):
+              identical: bool = False, threads: int | None = None):
     """A Simulation with ``n_fruit`` apples on a lattice in a closed box, and its draws.
 
     Returns ``(sim, fruits, draws)``; ``draws`` is None for mean parameters. ``identical``
@@ -55,7 +59,7 @@ def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
                            idx // (per_row * per_row)]) * spacing
     lo = -0.5 * spacing * np.ones(3)
     hi = lo + spacing * np.array([per_row, per_row, math.ceil(n_fruit / per_row ** 2) + 1])
-    sim = Simulation(dt=dt, max_impact_speed=1.0)
+    sim = Simulation(dt=dt, max_impact_speed=1.0, threads=threads)
     rng = np.random.default_rng(seed)
     q = random_quaternions(rng, n_fruit)
     draws = None
@@ -77,47 +81,58 @@ def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
     return sim, fruits, draws
 
 
-def measure(n_fruit: int, max_pebbles: int, steps: int, seed: int, mode: str,
-            dt: float, settle: float) -> dict:
+def prepared(n_fruit: int, max_pebbles: int, seed: int, mode: str, dt: float, settle: float,
+             threads: int | None = None) -> tuple:
+    """A settled scene of ``mode`` (mean, identical, drawn) and its set-up times [s]."""
     t0 = time.perf_counter()
     sim, _, _ = box_scene(n_fruit, max_pebbles, seed, mode != "mean", dt=dt,
-                          identical=mode == "identical")
+                          identical=mode == "identical", threads=threads)
     t1 = time.perf_counter()
     sim.prepare()
     t2 = time.perf_counter()
     # settle first (the fruit fall onto each other), so that the timed steps have contacts
     sim.run(duration=settle) if settle > 0 else sim.run(steps=200)
-    t3 = time.perf_counter()
+    return sim, {"build_s": t1 - t0, "prepare_s": t2 - t1, "settle_s": time.perf_counter() - t2}
+
+
+def timed_steps(sim, steps: int) -> float:
+    """Wall-clock time per step [us] of ``steps`` more steps."""
+    t = time.perf_counter()
     sim.run(steps=steps)
-    t4 = time.perf_counter()
-    c = sim.contacts()
-    return {"pairs": len(sim._pairs), "build_s": t1 - t0, "prepare_s": t2 - t1,
-            "compile_s": sim.timings["compile"], "settle_s": t3 - t2,
-            "per_step_us": (t4 - t3) / steps * 1e6, "dt": sim.dt,
-            "contacts": int(len(c["id"])), "acting": int(c["acting"].sum())}
+    return (time.perf_counter() - t) / steps * 1e6
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fruit", type=int, default=50)
     ap.add_argument("--pebbles", type=int, default=40)
-    ap.add_argument("--steps", type=int, default=3000)
+    ap.add_argument("--steps", type=int, default=500, help="steps per timed block")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--dt", type=float, default=2e-5, help="fixed step [s], the same for both")
-    ap.add_argument("--rounds", type=int, default=2, help="alternating rounds of both")
+    ap.add_argument("--rounds", type=int, default=10, help="timed blocks per mode, interleaved")
     ap.add_argument("--settle", type=float, default=0.3,
                     help="simulated settling [s] before the timed steps")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="Numba threads (default: the Simulation's choice)")
     a = ap.parse_args(argv)
-    best: dict[str, float] = {}
-    for r in range(a.rounds):
-        for mode in ("mean", "identical", "drawn"):
-            m = measure(a.fruit, a.pebbles, a.steps, a.seed, mode, a.dt, a.settle)
-            best[mode] = min(best.get(mode, math.inf), m["per_step_us"])
-            print(f"round {r} {mode:9s}: {m['pairs']:5d} pairs, "
-                  f"build {m['build_s']:.2f} s, prepare {m['prepare_s']:.2f} s, settle "
-                  f"{m['settle_s']:.1f} s, {m['contacts']} contacts ({m['acting']} acting), "
-                  f"{m['per_step_us']:.1f} us/step (dt {m['dt']:.3g} s)", flush=True)
-    print("fastest round: " + ", ".join(f"{k} {v:.1f} us/step" for k, v in best.items()))
+    modes = ("mean", "identical", "drawn")
+    sims = {}
+    for mode in modes:
+        sim, t = prepared(a.fruit, a.pebbles, a.seed, mode, a.dt, a.settle, a.threads)
+        c = sim.contacts()
+        sims[mode] = sim
+        print(f"{mode:9s}: {len(sim._pairs):5d} pairs, build {t['build_s']:.2f} s, prepare "
+              f"{t['prepare_s']:.2f} s, settle {t['settle_s']:.1f} s, {len(c['id'])} contacts "
+              f"({int(c['acting'].sum())} acting)", flush=True)
+    # Interleaved short blocks: the machine is shared, so drift hits every mode alike.
+    per = {m: [] for m in modes}
+    for _ in range(a.rounds):
+        for mode in modes:
+            per[mode].append(timed_steps(sims[mode], a.steps))
+    for mode in modes:
+        v = np.array(per[mode])
+        print(f"{mode:9s}: {a.rounds} blocks of {a.steps} steps: min {v.min():.1f}, median "
+              f"{np.median(v):.1f} us/step; blocks: " + " ".join(f"{x:.0f}" for x in v))
 
 
 if __name__ == "__main__":

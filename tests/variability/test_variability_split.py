@@ -121,7 +121,7 @@ def collide(tmp_path, split):
     reg = get_registry()
     produce = reg.get("produce", "apple")
     sim = Simulation(gravity=(0, 0, 0), max_impact_speed=3.0)
-    configure_pairs(sim, produce, walls=())
+    configure_pairs(sim, produce, walls=(None,))  # the kernel of the pairs tests (no wall here)
     t = produce_templates(produce, [0.07, 0.07], "sphere", seed=0)
     fruits = []
     for k, (x, v) in enumerate(((-0.036, 1.5), (0.036, -1.5))):

@@ -111,35 +111,42 @@ def test_bad_split_settings_are_refused():
     assert ledger_split("equal", 2.0, 0) is None
 
 
-def collide(tmp_path, split):
-    """Two apple spheres meeting at 3 m/s (no gravity): one bruising apple-apple contact."""
+def collide(tmp_path, split, parameters="mean"):
+    """Two apple spheres meeting at 3 m/s (no gravity): one bruising apple-apple contact,
+    set up through ``configure_variability`` as a scenario would."""
     from producedem.core.simulation import Simulation
     from producedem.registry import get_registry
     from producedem.results.recorder import Fruit, RunRecorder
-    from producedem.scenarios.scene import configure_pairs, produce_material, produce_templates
+    from producedem.scenarios.scene import produce_material, produce_templates
+    from producedem.variability import configure_variability
 
     reg = get_registry()
     produce = reg.get("produce", "apple")
     sim = Simulation(gravity=(0, 0, 0), max_impact_speed=3.0)
-    configure_pairs(sim, produce, walls=(None,))  # the kernel of the pairs tests (no wall here)
+    # walls=(None,): the kernel of the pairs tests (there is no wall in this scene)
+    var = configure_variability(sim, produce, {"seed": 1, "parameters": parameters,
+                                               "damage_split": split, "split_beta": 2.0}, 2)
+    materials = var.materials or (produce_material(produce),) * 2
     t = produce_templates(produce, [0.07, 0.07], "sphere", seed=0)
     fruits = []
     for k, (x, v) in enumerate(((-0.036, 1.5), (0.036, -1.5))):
         body = sim.add_clump((x, 0, 0), t[k].pebbles, t[k].mass, t[k].inertia, t[k].r_eq,
-                             material=produce_material(produce), velocity=(v, 0, 0))
+                             material=materials[k], velocity=(v, 0, 0))
         fruits.append(Fruit(body, "apple", t[k].diameter, t[k].mass, t[k].mesh))
-    rec = RunRecorder(tmp_path / f"{split}.nc", fruits,
-                      ledger_transform=ledger_split(split, 2.0, seed=1))
+    rec = RunRecorder(tmp_path / f"{split}-{parameters}.nc", fruits, **var.recorder_kwargs())
     rec.start(sim)
     sim.run(duration=0.02, callback=rec, callback_every=200)
     return rec.finish(sim, reg.get("overlap", "none"))
 
 
-def test_recorder_hook_splits_a_real_collision_and_keeps_the_total(tmp_path):
-    equal, rand = collide(tmp_path, "equal"), collide(tmp_path, "random")
+@pytest.mark.parametrize("parameters", ["mean", "drawn"])
+def test_recorder_hook_splits_a_real_collision_and_keeps_the_total(tmp_path, parameters):
+    equal = collide(tmp_path, "equal", parameters)
+    rand = collide(tmp_path, "random", parameters)
     assert len(equal["bruise_bv"]) == 2 and equal["bruise_kind"].values.tolist() == [1, 1]
     assert equal["bruise_bv"].values[0] == pytest.approx(equal["bruise_bv"].values[1])
     for col in ("bruise_bv", "bruise_ba", "bruise_bd"):
         assert rand[col].values.sum() == pytest.approx(equal[col].values.sum(), rel=1e-12)
         assert not np.allclose(rand[col].values, equal[col].values)
     assert rand["bv"].values.sum() == pytest.approx(equal["bv"].values.sum(), rel=1e-12)
+    assert ("drawn_produce_E_star" in equal) == (parameters == "drawn")

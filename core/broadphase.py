@@ -135,6 +135,7 @@ def facet_grid(fv, cell):
             break
         cell *= 1.5
     ncell = dims[0] * dims[1] * dims[2]
+    half2 = 0.75 * cell * cell * (1.0 + 1e-9)
     cnt = np.zeros(ncell + 1, dtype=np.int64)
     for p in range(2):
         if p == 1:
@@ -153,6 +154,19 @@ def facet_grid(fv, cell):
             for x in range(c0[0], c1[0] + 1):
                 for y in range(c0[1], c1[1] + 1):
                     for z in range(c0[2], c1[2] + 1):
+                        # A long thin facet's bounding box covers many cells it never comes
+                        # near (end plates, CAD exports): keep the cells whose centre is
+                        # within half a cell diagonal of the facet (a superset of the cells
+                        # it meets).
+                        mx = lo[0] + (x + 0.5) * cell
+                        my = lo[1] + (y + 0.5) * cell
+                        mz = lo[2] + (z + 0.5) * cell
+                        px, py, pz, _code = closest_on_triangle(
+                            mx, my, mz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
+                            fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
+                            fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
+                        if (mx - px) ** 2 + (my - py) ** 2 + (mz - pz) ** 2 > half2:
+                            continue
                         c = (x * dims[1] + y) * dims[2] + z
                         if p == 0:
                             cnt[c + 1] += 1
@@ -163,6 +177,51 @@ def facet_grid(fv, cell):
     out_lo[:3] = lo
     out_lo[3] = cell
     return out_lo, dims, cnt, idx
+
+
+@numba.njit(cache=True)
+def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
+    """Pebbles p0..p1-1 within ``p_rad + reach`` of ``centre``, ascending, into ``out``;
+    returns how many."""
+    n = 0
+    for p in range(p0, p1):
+        d2 = 0.0
+        for k in range(3):
+            d = p_pos[p, k] - centre[k]
+            d2 += d * d
+        lim = p_rad[p] + reach
+        if d2 < lim * lim:
+            out[n] = p
+            n += 1
+    return n
+
+
+@numba.njit(cache=True)
+def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
+    """Filter ``keep[:nk]`` (in place, order kept) to pebbles that reach the bounding box of
+    pebbles ``other[:no]`` (each inflated by its radius) within their radius plus ``skin``."""
+    if no == 0:
+        return 0
+    for k in range(3):
+        box[k] = 1e300
+        box[3 + k] = -1e300
+    for q in range(no):
+        p = other[q]
+        for k in range(3):
+            box[k] = min(box[k], p_pos[p, k] - p_rad[p])
+            box[3 + k] = max(box[3 + k], p_pos[p, k] + p_rad[p])
+    n = 0
+    for q in range(nk):
+        p = keep[q]
+        reach = p_rad[p] + skin
+        ok = True
+        for k in range(3):
+            if p_pos[p, k] + reach < box[k] or p_pos[p, k] - reach > box[3 + k]:
+                ok = False
+        if ok:
+            keep[n] = p
+            n += 1
+    return n
 
 
 @numba.njit(cache=True)
@@ -183,16 +242,35 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     ns = 0
     ng = 0
     gptr[0] = 0
-    # pebble pairs
+    # pebble pairs: only pebbles that can reach the other body's bounding sphere take part
+    # (for two touching 375-pebble apples, a few dozen each instead of 375 x 375 tests)
+    npmax = 1
+    for i in range(nb):
+        npmax = max(npmax, b_peb[i + 1] - b_peb[i])
+    near_a = np.empty(npmax, dtype=np.int64)
+    near_b = np.empty(npmax, dtype=np.int64)
+    box = np.empty(6)
     for q in range(pairs.shape[0]):
         i = pairs[q, 0]
         j = pairs[q, 1]
         pr = pair_of[b_mat[i], b_mat[j]]
         if pr < 0:
             continue
+        na = _near_pebbles(b_peb[i], b_peb[i + 1], p_pos, p_rad, b_pos[j], b_rb[j] + skin,
+                           near_a)
+        if na == 0:
+            continue
+        nbb = _near_pebbles(b_peb[j], b_peb[j + 1], p_pos, p_rad, b_pos[i], b_rb[i] + skin,
+                            near_b)
+        # then only those within reach of the other side's near pebbles' bounding box (the
+        # lens where the two bodies meet)
+        na = _near_box(near_a, na, near_b, nbb, p_pos, p_rad, skin, box)
+        nbb = _near_box(near_b, nbb, near_a, na, p_pos, p_rad, skin, box)
         start = ns
-        for pa in range(b_peb[i], b_peb[i + 1]):
-            for pb in range(b_peb[j], b_peb[j + 1]):
+        for ka in range(na):
+            pa = near_a[ka]
+            for kb in range(nbb):
+                pb = near_b[kb]
                 d2 = 0.0
                 for k in range(3):
                     d = p_pos[pa, k] - p_pos[pb, k]
@@ -256,10 +334,14 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                     g2[: gptr.shape[0]] = gptr
                     gptr = g2
                 gptr[ng] = ns
-    # pebble-facet
+    # pebble-facet: facets near the body's bounding sphere first, then its pebbles against
+    # those facets only
     nfac = fv.shape[0]
     stamp = np.full(max(nfac, 1), -1, dtype=np.int64)
+    cand = np.empty(max(nfac, 1), dtype=np.int64)
+    cand_n = np.empty((max(nfac, 1), 5))  # unit normal, plane offset, non-degenerate
     found = np.empty(max(nfac, 1), dtype=np.int64)
+    query = 0
     for m in range(me_motion.shape[0]):
         mot = me_motion[m]
         dw = ms[mot, 0:3]
@@ -277,51 +359,96 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
             pr = pair_of[b_mat[i], me_mat[m]]
             if pr < 0:
                 continue
+            # body centre in the mesh's reference frame
+            bx, by, bz = qrot_inv(qw, qx, qy, qz, b_pos[i, 0] - dw[0] - cc[0],
+                                  b_pos[i, 1] - dw[1] - cc[1], b_pos[i, 2] - dw[2] - cc[2])
+            bx += cc[0]
+            by += cc[1]
+            bz += cc[2]
+            reach = b_rb[i] + skin
+            c0x = int(math.floor((bx - reach - lo[0]) / cell))
+            c1x = int(math.floor((bx + reach - lo[0]) / cell))
+            c0y = int(math.floor((by - reach - lo[1]) / cell))
+            c1y = int(math.floor((by + reach - lo[1]) / cell))
+            c0z = int(math.floor((bz - reach - lo[2]) / cell))
+            c1z = int(math.floor((bz + reach - lo[2]) / cell))
+            if c1x < 0 or c1y < 0 or c1z < 0 or c0x >= dims[0] or c0y >= dims[1] \
+                    or c0z >= dims[2]:
+                continue
+            query += 1
+            ncand = 0
+            base = g_ptr_off[m]
+            for x in range(max(c0x, 0), min(c1x, dims[0] - 1) + 1):
+                for y in range(max(c0y, 0), min(c1y, dims[1] - 1) + 1):
+                    for z in range(max(c0z, 0), min(c1z, dims[2] - 1) + 1):
+                        c = (x * dims[1] + y) * dims[2] + z
+                        for kk in range(g_ptr[base + c], g_ptr[base + c + 1]):
+                            f = g_idx[g_idx_off[m] + kk] + me_f0[m]
+                            if stamp[f] == query:
+                                continue
+                            stamp[f] = query
+                            px, py, pz, ft = closest_on_triangle(
+                                bx, by, bz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
+                                fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
+                                fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
+                            d2 = (bx - px) ** 2 + (by - py) ** 2 + (bz - pz) ** 2
+                            if d2 < reach * reach:
+                                cand[ncand] = f
+                                ncand += 1
+            if ncand == 0:
+                continue
+            cl = np.sort(cand[:ncand])
+            for kk in range(ncand):
+                f = cl[kk]
+                ax = fv[f, 1, 0] - fv[f, 0, 0]
+                ay = fv[f, 1, 1] - fv[f, 0, 1]
+                az = fv[f, 1, 2] - fv[f, 0, 2]
+                cx = fv[f, 2, 0] - fv[f, 0, 0]
+                cy = fv[f, 2, 1] - fv[f, 0, 1]
+                cz = fv[f, 2, 2] - fv[f, 0, 2]
+                nx = ay * cz - az * cy
+                ny = az * cx - ax * cz
+                nz = ax * cy - ay * cx
+                nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+                if nn > 0.0:
+                    nx /= nn
+                    ny /= nn
+                    nz /= nn
+                cand_n[kk, 0] = nx
+                cand_n[kk, 1] = ny
+                cand_n[kk, 2] = nz
+                cand_n[kk, 3] = nx * fv[f, 0, 0] + ny * fv[f, 0, 1] + nz * fv[f, 0, 2]
+                cand_n[kk, 4] = 1.0 if nn > 0.0 else 0.0
             start = ns
             for pa in range(b_peb[i], b_peb[i + 1]):
-                # pebble centre in the mesh's reference frame
                 lx, ly, lz = qrot_inv(qw, qx, qy, qz, p_pos[pa, 0] - dw[0] - cc[0],
                                       p_pos[pa, 1] - dw[1] - cc[1], p_pos[pa, 2] - dw[2] - cc[2])
                 lx += cc[0]
                 ly += cc[1]
                 lz += cc[2]
-                reach = p_rad[pa] + skin
-                c0x = int(math.floor((lx - reach - lo[0]) / cell))
-                c1x = int(math.floor((lx + reach - lo[0]) / cell))
-                c0y = int(math.floor((ly - reach - lo[1]) / cell))
-                c1y = int(math.floor((ly + reach - lo[1]) / cell))
-                c0z = int(math.floor((lz - reach - lo[2]) / cell))
-                c1z = int(math.floor((lz + reach - lo[2]) / cell))
-                if c1x < 0 or c1y < 0 or c1z < 0 or c0x >= dims[0] or c0y >= dims[1] \
-                        or c0z >= dims[2]:
-                    continue
+                rp = p_rad[pa] + skin
                 nfound = 0
-                for x in range(max(c0x, 0), min(c1x, dims[0] - 1) + 1):
-                    for y in range(max(c0y, 0), min(c1y, dims[1] - 1) + 1):
-                        for z in range(max(c0z, 0), min(c1z, dims[2] - 1) + 1):
-                            c = (x * dims[1] + y) * dims[2] + z
-                            base = g_ptr_off[m]
-                            for kk in range(g_ptr[base + c], g_ptr[base + c + 1]):
-                                f = g_idx[g_idx_off[m] + kk] + me_f0[m]
-                                if stamp[f] == pa:
-                                    continue
-                                stamp[f] = pa
-                                px, py, pz, ft = closest_on_triangle(
-                                    lx, ly, lz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
-                                    fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
-                                    fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
-                                d2 = (lx - px) ** 2 + (ly - py) ** 2 + (lz - pz) ** 2
-                                if d2 < reach * reach:
-                                    found[nfound] = f
-                                    nfound += 1
-                fl = np.sort(found[:nfound])
+                for kk in range(ncand):
+                    f = cl[kk]
+                    # most pebbles of a body are far from the plane of a given facet
+                    if cand_n[kk, 4] > 0.0 and abs(cand_n[kk, 0] * lx + cand_n[kk, 1] * ly
+                                                   + cand_n[kk, 2] * lz - cand_n[kk, 3]) >= rp:
+                        continue
+                    px, py, pz, ft = closest_on_triangle(
+                        lx, ly, lz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
+                        fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
+                        fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
+                    d2 = (lx - px) ** 2 + (ly - py) ** 2 + (lz - pz) ** 2
+                    if d2 < rp * rp:
+                        found[nfound] = f
+                        nfound += 1
                 for kk in range(nfound):
                     if ns >= si.shape[0]:
                         si = _grow_i(si, ns + 1)
                         si[ns:] = -1
                     si[ns, L.KIND] = L.FACET
                     si[ns, L.A] = pa
-                    si[ns, L.B] = fl[kk]
+                    si[ns, L.B] = found[kk]
                     si[ns, L.BODY_A] = i
                     si[ns, L.BODY_B] = -1
                     si[ns, L.WALL] = m

@@ -177,15 +177,49 @@ def _end_contact(s, si):
 
 @numba.njit(cache=True, parallel=True)
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
-                      me_motion, m_state, chunk_f, chunk_i):
+                      me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
+                      f_plane, f_motion):
+    """Geometry of every slot; ``live[s]`` becomes 1 for touching slots and stays 1 for slots
+    touching at the last step (their end is processed by the force pass, which resets it).
+
+    Most pebble-pair candidates of a clump scene are within the skin but apart: they are
+    rejected from the compact ``s_pa``/``s_pb``/``s_kind`` columns without touching their
+    wide slot rows (the memory traffic, not the arithmetic, is what costs)."""
     n = si.shape[0]
     for c in numba.prange(NCHUNK):
         lo, hi = _chunk(c, n)
         worst = 0.0
         ws = -1
         for s in range(lo, hi):
+            if s_kind[s] == 0 and live[s] == 0:
+                pa = s_pa[s]
+                pb = s_pb[s]
+                dx = p_pos[pa, 0] - p_pos[pb, 0]
+                dy = p_pos[pa, 1] - p_pos[pb, 1]
+                dz = p_pos[pa, 2] - p_pos[pb, 2]
+                lim = p_rad[pa] + p_rad[pb]
+                if dx * dx + dy * dy + dz * dz >= lim * lim:
+                    continue
+            elif s_kind[s] == 2 and live[s] == 0:
+                # a pebble at least its radius from the facet's plane cannot touch the facet
+                pa = s_pa[s]
+                f = s_pb[s]
+                mot = f_motion[f]
+                cx = m_state[mot, 7]
+                cy = m_state[mot, 8]
+                cz = m_state[mot, 9]
+                lx, ly, lz = qrot_inv(m_state[mot, 3], m_state[mot, 4], m_state[mot, 5],
+                                      m_state[mot, 6], p_pos[pa, 0] - m_state[mot, 0] - cx,
+                                      p_pos[pa, 1] - m_state[mot, 1] - cy,
+                                      p_pos[pa, 2] - m_state[mot, 2] - cz)
+                d = f_plane[f, 0] * (lx + cx) + f_plane[f, 1] * (ly + cy) + \
+                    f_plane[f, 2] * (lz + cz) - f_plane[f, 3]
+                if abs(d) >= p_rad[pa]:
+                    continue
             r = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                           me_motion, m_state)
+            if si[s, VALID] == 1:
+                live[s] = 1
             if r > worst:
                 worst = r
                 ws = s
@@ -224,7 +258,7 @@ def _facet_rejected(s, s0, s1, si, f_edges, f_verts, e_verts):
 
 @numba.njit(cache=True, parallel=True)
 def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
-                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i):
+                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live):
     """Per-body sum of its contact forces and torques in a fixed order (no races), then the
     closing half kick of free bodies (v += h (F/m + g), L += h torque; omega from L) and a
     finiteness check (chunk_i[c, 3]: a non-finite body or -1)."""
@@ -241,7 +275,7 @@ def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad
             tz = 0.0
             for k in range(bs_ptr[i], bs_ptr[i + 1]):
                 s = bs_idx[k]
-                if si[s, VALID] == 1 and si[s, LAW] == 1:
+                if live[s] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
                     g = bs_sign[k]
                     gx = g * sf[s, FX]
                     gy = g * sf[s, FY]

@@ -27,8 +27,12 @@ from producedem.core.kernel_static import (_check_bodies, _chunk, _end_contact,
 
 
 @numba.njit(cache=True, parallel=True)
-def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step):
-    """Per body pair: facet de-duplication, contact start/end, inheritance, reduction."""
+def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
+                    live):
+    """Per body pair: facet de-duplication, contact start/end, inheritance, reduction.
+
+    Only ``live`` slots (touching now or at the last step) can change state; the others are
+    skipped without reading their rows."""
     ng = gptr.shape[0] - 1
     cp = sf[:, CPX:CPZ + 1]
     for c in numba.prange(NCHUNK):
@@ -36,13 +40,23 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
         for g in range(lo, hi):
             s0 = gptr[g]
             s1 = gptr[g + 1]
+            nlive = 0
+            for s in range(s0, s1):
+                nlive += live[s]
+            if nlive == 0:
+                for s in range(s0, s1):
+                    act[s] = 0
+                continue
             if si[s0, KIND] == FACET:
                 for s in range(s0, s1):
-                    if si[s, TOUCH] == 1 and si[s, FEAT] != 0:
+                    if live[s] == 1 and si[s, TOUCH] == 1 and si[s, FEAT] != 0:
                         if _facet_rejected(s, s0, s1, si, f_edges, f_verts, e_verts):
                             si[s, VALID] = 0
             removed = False
             for s in range(s0, s1):
+                if live[s] == 0:
+                    act[s] = 0
+                    continue
                 if si[s, PREV] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
                     act[s] = 1
                 else:
@@ -53,13 +67,13 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
             red = pair_red[pr]
             pp = prd[pr]
             for s in range(s0, s1):
-                if si[s, VALID] == 0 or si[s, PREV] == 1:
+                if live[s] == 0 or si[s, VALID] == 0 or si[s, PREV] == 1:
                     continue
                 inherited = False
                 if si[s, KIND] == FACET:
                     # A pebble rolling from one facet onto the next keeps its contact.
                     for s2 in range(s0, s1):
-                        if si[s2, A] == si[s, A] and si[s2, PREV] == 1 \
+                        if live[s2] == 1 and si[s2, A] == si[s, A] and si[s2, PREV] == 1 \
                                 and si[s2, VALID] == 0 and si[s2, CID] >= 0:
                             for col in (CID, LAW, ROW_A, ROW_B):
                                 si[s, col] = si[s2, col]
@@ -81,12 +95,13 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                         si[s, LAW] = 0
             if removed:
                 for s in range(s0, s1):
-                    if si[s, VALID] == 1 and si[s, PREV] == 1 and si[s, LAW] == 0:
+                    if live[s] == 1 and si[s, VALID] == 1 and si[s, PREV] == 1 \
+                            and si[s, LAW] == 0:
                         if _acts(red, s, cp, act, s0, s1, pp):
                             si[s, LAW] = 1
                             act[s] = 1
             for s in range(s0, s1):
-                if si[s, PREV] == 1 and si[s, VALID] == 0:
+                if live[s] == 1 and si[s, PREV] == 1 and si[s, VALID] == 0:
                     _end_contact(s, si)
 
 
@@ -114,7 +129,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i):
+                    chunk_i, live):
     n = si.shape[0]
     for c in numba.prange(NCHUNK):
         lo, hi = _chunk(c, n)
@@ -134,8 +149,13 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     si[s, LAW] = 1
                 elif si[s, VALID] == 0 and si[s, PREV] == 1:
                     _end_contact(s, si)
-            if si[s, VALID] == 0 and si[s, PREV] == 0:
+                if si[s, VALID] == 1 or si[s, PREV] == 1:
+                    live[s] = 1
+            if live[s] == 0:
                 continue  # was and is separated: its force columns are already zero
+            live[s] = si[s, VALID]  # what PREV becomes: live at the next step
+            if si[s, VALID] == 0 and si[s, PREV] == 0:
+                continue
             if si[s, VALID] == 0 or si[s, LAW] == 0:
                 sf[s, FX] = 0.0
                 sf[s, FY] = 0.0
@@ -281,6 +301,16 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
 
 
 @numba.njit(cache=True)
+def _needs_rows(chunk_i):
+    """Whether the last force pass found an acting contact above its damage threshold with no
+    ledger row yet (counted per chunk), so the serial scan of every slot is skipped otherwise."""
+    for c in range(NCHUNK):
+        if chunk_i[c, 2] > 0:
+            return True
+    return False
+
+
+@numba.njit(cache=True)
 def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ctl_i):
     """Give every acting contact above its damage threshold its ledger rows (sequential, so
     row numbers are deterministic). Idempotent; False when the ledger is too small."""
@@ -321,7 +351,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
             e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_f, chunk_f, chunk_i):
+            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion):
     t = ctl_f[C_T]
     step = ctl_i[C_STEP]
     chunk_f[:, 0] = 0.0
@@ -330,13 +360,15 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     damage = (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0
     if grouped:
         contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
-                          me_motion, m_state, chunk_f, chunk_i)
-        contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step)
+                          me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
+                          f_plane, f_motion)
+        contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
+                        live)
     contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i)
+                    chunk_i, live)
     worst = 0.0
     ws = -1
     bad = -1
@@ -372,7 +404,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             fv, f_edges, f_verts, e_verts, me_motion,
             si, sf, gptr, act, bs_ptr, bs_idx, bs_sign,
             pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_i, l_f, chunk_f, chunk_i):
+            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion):
     """Advance until ctl_i[C_TARGET] steps, a rebuild is due, the ledger is full or an error.
 
     Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Returns nothing; the status is
@@ -385,20 +417,21 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                      b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                      pl_n, fv,
                      f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn,
-                     pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i)
+                     pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
+                     s_kind, f_plane, f_motion)
         if not ok:
             ctl_i[C_STATUS] = ST_ERROR
             return
         gather_kick(0.5 * dt if phase == PHASE_MID else 0.0, gravity, si, sf, bs_ptr, bs_idx,
                     bs_sign, b_pos, p_pos, p_rad, b_force, b_torque, b_mode, b_vel, b_L,
-                    b_omega, b_q, b_invm, b_inertia, chunk_i)
+                    b_omega, b_q, b_invm, b_inertia, chunk_i, live)
         if not _check_bodies(ctl_i, chunk_i):
             ctl_i[C_STATUS] = ST_ERROR
             return
         if phase == PHASE_MID:
             ctl_i[C_STEP] += 1
         ctl_i[C_PHASE] = PHASE_DONE
-    if (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0:
+    if (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0 and _needs_rows(chunk_i):
         if not ledger_alloc(si, sf, ctl_f[C_T], b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i,
                             l_f, ctl_i):
             ctl_i[C_STATUS] = ST_GROW
@@ -424,19 +457,20 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                      b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                      pl_n, fv,
                      f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn,
-                     pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i)
+                     pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
+                     s_kind, f_plane, f_motion)
         if not ok:
             ctl_i[C_STATUS] = ST_ERROR
             return
         gather_kick(0.5 * dt, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
                     b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
-                    chunk_i)
+                    chunk_i, live)
         if not _check_bodies(ctl_i, chunk_i):
             ctl_i[C_STATUS] = ST_ERROR
             return
         ctl_i[C_STEP] += 1
         ctl_i[C_PHASE] = PHASE_DONE
-        if (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0:
+        if (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0 and _needs_rows(chunk_i):
             if not ledger_alloc(si, sf, ctl_f[C_T], b_pos, b_q, pair_dmg, dmg_par, dmg_thr,
                                 l_i, l_f, ctl_i):
                 ctl_i[C_STATUS] = ST_GROW

@@ -463,6 +463,20 @@ class Simulation:
         self.f_verts = np.concatenate(fvv).astype(np.int64) if fvv else \
             np.zeros((0, 3), np.int64)
         self.e_verts = np.concatenate(ev).astype(np.int64) if ev else np.zeros((0, 2), np.int64)
+        # facet planes (unit normal, offset) in the meshes' reference frames and each facet's
+        # motion, for the kernel's cheap rejection of far pebble-facet candidates
+        e1 = self.fv[:, 1] - self.fv[:, 0]
+        e2 = self.fv[:, 2] - self.fv[:, 0]
+        nrm = np.cross(e1, e2)
+        ln = np.linalg.norm(nrm, axis=1)
+        nrm = np.where(ln[:, None] > 0, nrm / np.where(ln > 0, ln, 1.0)[:, None], 0.0)
+        # a degenerate facet gets offset NaN: the comparison is then false, the rejection never
+        # applies and the full closest-point test decides
+        off = np.where(ln > 0, np.einsum("ij,ij->i", nrm, self.fv[:, 0]), np.nan)
+        self.f_plane = np.ascontiguousarray(np.column_stack([nrm, off])).reshape(-1, 4)
+        self.f_motion = np.concatenate([np.full(len(m.faces), m.motion, np.int64)
+                                        for m in self._meshes]) if self._meshes else \
+            np.zeros(0, np.int64)
         self.me_f0 = np.array(f0, dtype=np.int64)
         self.me_f1 = np.array(f1, dtype=np.int64)
         self.me_motion = np.array([m.motion for m in self._meshes], dtype=np.int64)
@@ -473,8 +487,10 @@ class Simulation:
         reach = 2 * float(self.p_rad.max()) + self.skin
         for k, _m in enumerate(self._meshes):
             fvk = self.fv[self.me_f0[k]:self.me_f1[k]]
-            edge = float(np.mean(np.linalg.norm(fvk[:, 1] - fvk[:, 0], axis=1)))
-            g_lo, g_dims, g_ptr, g_idx = bp.facet_grid(fvk, max(edge, reach))
+            # Cells of about a body's reach: the broad phase queries the cells around each
+            # body's bounding sphere; facets are listed only in the cells they come near.
+            body = 2.0 * float(self.b_rb.max()) + self.skin
+            g_lo, g_dims, g_ptr, g_idx = bp.facet_grid(fvk, max(reach, 0.5 * body))
             lo.append(g_lo)
             dims.append(g_dims)
             ptrs.append(g_ptr)
@@ -589,14 +605,29 @@ class Simulation:
                             continue
                         rho = (self.b_mass[mask] /
                                (4 / 3 * math.pi * self.b_req[mask] ** 3)).max()
-                        rmin = min(self.p_rad[self.b_peb[i]:self.b_peb[i + 1]].min()
-                                   for i in np.nonzero(mask)[0])
+                        rmin = float(self._wave_radius()[mask].min())
                         d = self.rayleigh_fraction * rayleigh_time(rmin, rho, g, nu)
                         if d < best:
                             best = d
                             why = (f"{self.rayleigh_fraction:g} of the Rayleigh time of a "
-                                   f"{rmin * 1e3:.3g} mm pebble")
+                                   f"{rmin * 1e3:.3g} mm body")
         return best, why
+
+    def _wave_radius(self) -> np.ndarray:
+        """Radius [m] of each body for the Rayleigh bound: a sphere's radius; a clump's
+        volume-equivalent radius.
+
+        The Rayleigh criterion bounds the step by the time an elastic surface wave takes to
+        cross a deformable particle. A clump's pebbles are not separate elastic particles:
+        they move rigidly with the body, whose mass and whose contact stiffness (R* from the
+        body's volume-equivalent radius, thesis 5.3) set every pebble contact, so the particle
+        is the body. A bound from the smallest pebble (1.3 mm in a 375-pebble apple) would
+        cut the step of an apple clump fivefold for no gain in accuracy; the Hertz
+        contact-time bound, computed with the same R* and body mass, still applies.
+        """
+        counts = np.diff(self.b_peb)
+        single = np.array([self.p_rad[self.b_peb[i]] for i in range(self.nb)])
+        return np.where(counts == 1, single, self.b_req)
 
     def _choose_dt(self) -> None:
         limit, why = self.stable_dt()
@@ -634,11 +665,21 @@ class Simulation:
         self.si, self.sf, self.gptr = si, sf, gptr
         self.bs_ptr, self.bs_idx, self.bs_sign = bp.body_slot_csr(si, self.nb)
         self.act = np.zeros(len(si), dtype=np.int64)
+        self._compact_slots()
         self.b_ref_pos = self.b_pos.copy()
         self.b_ref_q = self.b_q.copy()
         self.m_ref = self.m_state.copy()
         self.ctl_i[L.C_REBUILDS] += 1
         self.timings["rebuild"] += _time.perf_counter() - t0
+
+    def _compact_slots(self) -> None:
+        """The kernel's compact per-slot columns: pebbles and kind (read every step for every
+        candidate) and ``live`` (touching at the last step), derived from the slot rows."""
+        si = self.si
+        self.s_pa = np.ascontiguousarray(si[:, L.A])
+        self.s_pb = np.ascontiguousarray(si[:, L.B])
+        self.s_kind = si[:, L.KIND].astype(np.int8)
+        self.live = (si[:, L.PREV] == 1).astype(np.int8)
 
     def _hist_width(self) -> int:
         return max([x.history_size for x in self._nlaws] + [0]) + \
@@ -658,7 +699,8 @@ class Simulation:
                 self.si, self.sf, self.gptr, self.act, self.bs_ptr, self.bs_idx, self.bs_sign,
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
-                self.chunk_i)
+                self.chunk_i, self.live, self.s_pa, self.s_pb, self.s_kind, self.f_plane,
+                self.f_motion)
 
     def prepare(self) -> None:
         """Check the set-up, choose dt, compile (or load) the kernel and build the lists."""
@@ -889,4 +931,5 @@ class Simulation:
         for k in self._CK:
             setattr(self, k, np.array(state[k]).copy())
         self.dt = float(state["dt"])
+        self._compact_slots()
 

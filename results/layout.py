@@ -58,6 +58,14 @@ WALLS = {
     "wall_face_wall": Variable(("wall_face",), "1", "wall (mesh) owning the face", "i8"),
 }
 
+#: Pose of each moving wall per sample: a wall point x0 (at t = 0) is at c + R(q) (x0 - c) + d.
+WALL_MOTION = {
+    "wall_center": Variable(("wall", "xyz"), "m", "centre of rotation of the wall"),
+    "wall_offset": Variable(("time", "wall", "xyz"), "m", "translation d(t) of the wall"),
+    "wall_rotation": Variable(("time", "wall", "quat"), "1",
+                              "rotation q(t) of the wall about its centre (w, x, y, z)"),
+}
+
 SERIES = {
     "position": Variable(("time", "fruit", "xyz"), "m", "centre of mass"),
     "orientation": Variable(("time", "fruit", "quat"), "1",

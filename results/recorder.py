@@ -19,6 +19,7 @@ import trimesh
 import xarray as xr
 
 from producedem.core.errors import ParameterError
+from producedem.core.motion import FIXED, ROTATION, fixed, motion_state_py
 from producedem.results import layout
 from producedem.results.bruises import apply_overlap
 from producedem.results.writers import writer_for
@@ -53,6 +54,9 @@ class RunRecorder:
     fruit_values : mapping, optional
         Extra per-fruit variables declared in ``layout.DRAWN`` (name -> (n_fruit,) values),
         e.g. ``producedem.variability.FruitParameters.result_variables()``.
+    wall_motions : sequence of Motion or None, optional
+        The prescribed motion of each wall (None: fixed); when any moves, every sample
+        records ``wall_offset``/``wall_rotation`` so pictures show the equipment posed.
     ledger_transform : callable, optional
         ``rows -> rows`` applied to the ledger rows in :meth:`finish` before the overlap step,
         e.g. the random damage split of ``producedem.variability.split.ledger_split``.
@@ -61,7 +65,8 @@ class RunRecorder:
     def __init__(self, path: str | Path, fruits: Sequence[Fruit],
                  walls: Sequence[trimesh.Trimesh] = (), attrs: Mapping | None = None,
                  checkpoint_every: int = 10, damage_sets: Sequence = (),
-                 fruit_values: Mapping | None = None, ledger_transform=None) -> None:
+                 fruit_values: Mapping | None = None, ledger_transform=None,
+                 wall_motions: Sequence = ()) -> None:
         self.path = Path(path)
         self.fruits = list(fruits)
         self.walls = list(walls)
@@ -70,6 +75,10 @@ class RunRecorder:
         self.damage_sets = list(damage_sets)
         self._bodies = np.array([f.body for f in self.fruits], dtype=np.int64)
         self._peak = np.zeros(len(self.fruits))
+        self.wall_motions = list(wall_motions)
+        if self.wall_motions and len(self.wall_motions) != len(self.walls):
+            raise ParameterError(f"wall_motions has {len(self.wall_motions)} entries for "
+                                 f"{len(self.walls)} walls; give one Motion (or None) per wall")
         self._writer = None  # opened by start() or resume()
         self.fruit_values = dict(fruit_values or {})
         unknown = sorted(set(self.fruit_values) - set(layout.DRAWN))
@@ -88,6 +97,8 @@ class RunRecorder:
         wf = sum(len(w.faces) for w in self.walls)
         dims = {"fruit": len(self.fruits), "xyz": 3, "quat": 4, "corner": 3, "vertex": nv,
                 "face": nf, "wall_vertex": wv, "wall_face": wf}
+        if self._moving_walls():
+            dims["wall"] = len(self.walls)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         w = writer_for(self.path).open(self.path, dims=dims, attrs=self.attrs)
         f = self.fruits
@@ -134,6 +145,12 @@ class RunRecorder:
             w.define(name, var, data=wall_data[name])
         for name, var in {**layout.SERIES, **layout.BRUISE}.items():
             w.define(name, var)
+        if self._moving_walls():
+            centers = np.array([m.par[:3] if m is not None and m.kind == ROTATION else
+                                (0.0, 0.0, 0.0) for m in self.wall_motions], float)
+            w.define("wall_center", layout.WALL_MOTION["wall_center"], data=centers)
+            for name in ("wall_offset", "wall_rotation"):
+                w.define(name, layout.WALL_MOTION[name])
         self._writer = w
         self._sample(sim)
 
@@ -175,12 +192,24 @@ class RunRecorder:
         if self._samples % self.checkpoint_every == 0:
             self.checkpoint(sim)
 
+    def _moving_walls(self) -> bool:
+        return any(m is not None and m.kind != FIXED for m in self.wall_motions)
+
+    def _wall_poses(self, t: float) -> dict:
+        if not self._moving_walls():
+            return {}
+        states = [motion_state_py(m, t) if m is not None else motion_state_py(fixed(), t)
+                  for m in self.wall_motions]
+        return {"wall_offset": np.array([s[0:3] for s in states]),
+                "wall_rotation": np.array([s[3:7] for s in states])}
+
     def _sample(self, sim) -> None:
         b = self._bodies
         e = sim.energies()
         c = sim.contacts()
         force = self._track_peak(sim, c)
         self._writer.append(sim.time, {
+            **self._wall_poses(sim.time),
             "force_normal": force,
             "position": sim.positions[b], "orientation": sim.orientations[b],
             "velocity": sim.velocities[b], "angular_velocity": sim.angular_velocities[b],

@@ -81,6 +81,7 @@ class Scene:
     duration: float = 1.0
     stop: Callable | None = None
     wall_motions: Sequence = ()  # Motion per wall mesh, for pictures of the moving equipment
+    recorder_kwargs: dict = field(default_factory=dict)  # e.g. per-fruit drawn parameters
 
 
 def _progress_bar(total: float, enabled: bool, label: str):
@@ -104,8 +105,7 @@ def settle(sim, duration: float, speed: float, check_every: float = 0.02,
 
     def check(s):
         if bar is not None:
-            bar.n = min(s.time, duration)
-            bar.refresh()
+            bar.update(min(s.time, duration) - bar.n)
         if s.time < 0.1:  # bodies placed at rest start slow: let them start falling first
             return None
         v = np.linalg.norm(s.velocities[free], axis=1)
@@ -165,7 +165,8 @@ def execute(name: str, params: dict, build: Callable, output: str | Path | None,
     attrs = run_attributes(name, params, seed, scene.used)
     attrs.update(fill_time=fill_time, dt=sim.dt)
     rec = RunRecorder(output, scene.fruits, walls=scene.walls, attrs=attrs,
-                      checkpoint_every=ck)
+                      checkpoint_every=ck, wall_motions=scene.wall_motions,
+                      **scene.recorder_kwargs)
     if resume:
         meta = rec.resume(sim)
         if meta.get("finished"):
@@ -187,9 +188,8 @@ def execute(name: str, params: dict, build: Callable, output: str | Path | None,
         rec(s)
         if bar is not None:
             rate = (s.step - step0) / max(_time.perf_counter() - wall0, 1e-9)
-            bar.n = min(s.time, total)
             bar.set_postfix_str(f"{rate:,.0f} steps/s", refresh=False)
-            bar.refresh()
+            bar.update(min(s.time, total) - bar.n)  # redraws at most every 0.1 s
         if scene.stop is not None and scene.stop(s):
             return False
         return None

@@ -165,6 +165,7 @@ class ResultsWriter:
         """
         grp = self._ds.groups.get(CHECKPOINT_GROUP) or self._ds.createGroup(CHECKPOINT_GROUP)
         for name, value in state.items():
+            shape = np.shape(value)  # before ascontiguousarray, which makes 0-d arrays 1-d
             value = np.ascontiguousarray(value)
             if value.dtype == np.bool_:
                 value = value.astype(np.int8)
@@ -180,7 +181,7 @@ class ResultsWriter:
                                        f"{var.dtype} to {value.dtype}")
             if value.size:
                 var[0:value.size] = value.ravel()
-            var.setncattr("shape", json.dumps(list(value.shape)))
+            var.setncattr("shape", json.dumps(list(shape)))
         grp.setncattr("names", json.dumps(sorted(state)))
         grp.setncattr("meta", json.dumps(dict(meta), default=float))
         grp.setncattr("record", self._record)

@@ -408,6 +408,4 @@ def validate(output_dir: str | Path, quick: bool = False, progress: bool = True,
         log(f"[{i}/{len(todo)}] {case.name}: " + (f"done in {o.runtime:.1f} s -> {o.path}"
                                                    if o.ok else f"not run: {o.error}"))
         outcomes.append(o)
-    path = write_report(outcomes, output_dir, command, quick)
-    log(f"report written to {path}")
-    return path, outcomes
+    return write_report(outcomes, output_dir, command, quick), outcomes

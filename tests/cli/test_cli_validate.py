@@ -19,6 +19,10 @@ TINY_DRUM = report.Case(
      "n_fruit": 3, "max_pebbles": 20, "duration": 0.1, "fill_duration": 0.1,
      "fill.lo": [-0.2, -0.1, -0.5], "fill.hi": [0.2, 0.1, -0.3]},
     "tiny drum", "drum-200")
+#: The real drum scenario, as small as it goes.
+REAL_DRUM = report.Case("drum-400", "rotating-drum",
+                        {"depth": 0.4, "n_fruit": 3, "max_pebbles": 20, "duration": 0.1,
+                         "fill_duration": 0.1}, "tiny real drum", "drum-400")
 DROP = report.Case("drop-plate-0.1", "drop-test",
                    {"target": "plate", "height": 0.1, "representation": "sphere"},
                    "drop test", group="drop")
@@ -34,29 +38,34 @@ def _num(cell: str) -> float:
 
 
 def test_quick_report_matches_the_results_files(tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(report, "cases", lambda quick=False: [DROP, TINY_DRUM])
+    monkeypatch.setattr(report, "cases", lambda quick=False: [DROP, TINY_DRUM, REAL_DRUM])
     out = tmp_path / "val"
     assert main(["validate", "--quick", "--quiet", "--output-dir", str(out)]) == 0
-    err = capsys.readouterr().err
-    assert "[1/2] drop-plate-0.1" in err and "[2/2] drum-200: done" in err
+    captured = capsys.readouterr()
+    err = captured.err
+    assert f"report written to {out / 'report.md'}" in captured.out
+    assert "[1/3] drop-plate-0.1" in err and "[2/3] drum-200: done" in err
+    assert "[3/3] drum-400: done" in err
     text = (out / "report.md").read_text()
     assert f"`producedem validate --quick --output-dir {out} --quiet`" in text
     assert "not comparable with the thesis" in text
 
-    drum = open_results(out / "drum-200.nc", load=True)
-    rows = {r[1]: r for r in _rows(text, "drum-200")}
-    exp = EXPERIMENTS["drum-200"]
-    for q, label in (("bv", "BV [mm3]"), ("ba", "BA [mm2]"), ("bd", "BD [mm]")):
-        mean = float(np.mean(drum[q].values))
-        row = rows[label]
-        tol = 0.051 if q != "bd" else 0.0051  # one unit in the last printed decimal
-        assert _num(row[2]) == pytest.approx(mean, abs=tol)
-        assert _num(row[3]) == exp.experiment[q]
-        assert _num(row[4]) == pytest.approx(100 * (mean - exp.experiment[q]) /
-                                             exp.experiment[q], abs=0.051)
-        assert _num(row[5]) == exp.thesis_simulation[q]
-        assert _num(row[6]) == pytest.approx(100 * (mean - exp.thesis_simulation[q]) /
-                                             exp.thesis_simulation[q], abs=0.051)
+    for case in ("drum-200", "drum-400"):
+        drum = open_results(out / f"{case}.nc", load=True)
+        rows = {r[1]: r for r in _rows(text, case)}
+        exp = EXPERIMENTS[case]
+        for q, label in (("bv", "BV [mm3]"), ("ba", "BA [mm2]"), ("bd", "BD [mm]")):
+            mean = float(np.mean(drum[q].values))
+            row = rows[label]
+            tol = 0.051 if q != "bd" else 0.0051  # one unit in the last printed decimal
+            assert _num(row[2]) == pytest.approx(mean, abs=tol)
+            assert _num(row[3]) == exp.experiment[q]
+            assert _num(row[4]) == pytest.approx(100 * (mean - exp.experiment[q]) /
+                                                 exp.experiment[q], abs=0.051)
+            assert _num(row[5]) == exp.thesis_simulation[q]
+            assert _num(row[6]) == pytest.approx(100 * (mean - exp.thesis_simulation[q]) /
+                                                 exp.thesis_simulation[q], abs=0.051)
+    assert float(np.mean(open_results(out / "drum-200.nc", load=True)["bv"].values)) > 0
 
     drop = open_results(out / "drop-plate-0.1.nc", load=True)
     [row] = _rows(text, "0.1")
@@ -67,11 +76,14 @@ def test_quick_report_matches_the_results_files(tmp_path, monkeypatch, capsys):
     [drum_run] = _rows(text, "drum-200")[-1:]
     assert drum_run[1].startswith("`producedem run equipment") and drum_run[2] == "3"
     assert re.fullmatch(r"\d+\.\d", drum_run[4])
+    [real_run] = _rows(text, "drum-400")[-1:]
+    assert real_run[1].startswith("`producedem run rotating-drum --set depth=0.4")
 
     import matplotlib.image as mpimg
 
     pngs = sorted(out.glob("*.png"))
-    assert {p.name for p in pngs} == {"means.png", "drop_tests.png", "drum-200_histograms.png"}
+    assert {p.name for p in pngs} == {"means.png", "drop_tests.png", "drum-200_histograms.png",
+                                      "drum-400_histograms.png"}
     for p in pngs:
         assert f"]({p.name})" in text
         img = mpimg.imread(p)[..., :3]

@@ -88,7 +88,7 @@ PROXIMITY_RADIUS = Study(
     defaults={},
     experiment=EXPERIMENT_DRUM_200,
     fixed=DRUM_200,
-    quick={"n_fruit": 6, "duration": 0.5},
+    quick={"n_fruit": 6, "duration": 0.3, "max_pebbles": 40, "fill_duration": 0.3},
 )
 
 CONTACT_PARAMETERS = Study(
@@ -108,7 +108,7 @@ CONTACT_PARAMETERS = Study(
     defaults={"scale.E_star": 1.0, "scale.G_star": 1.0, "scale.c_n": 1.0},
     experiment=EXPERIMENT_DRUM_200,
     fixed=DRUM_200,
-    quick={"n_fruit": 6, "duration": 0.5},
+    quick={"n_fruit": 6, "duration": 0.3, "max_pebbles": 40, "fill_duration": 0.3},
     optional=("scale.G_star",),
 )
 

@@ -65,10 +65,12 @@ def test_study_refuses_a_scenario_without_its_parameters():
 
 
 def test_optional_parameters_are_omitted_and_recorded():
-    scen = _declaring("depth", "scale.E_star", "scale.c_n", "n_fruit", "duration")
+    scen = _declaring("depth", "scale.E_star", "scale.c_n", "n_fruit", "duration",
+                      "max_pebbles", "fill_duration")
     params, fixed, omitted = study_sweep_arguments(CONTACT_PARAMETERS, scen, quick=True)
     assert omitted == ["scale.G_star"] and set(params) == {"scale.E_star", "scale.c_n"}
-    assert fixed == {"depth": 0.2, "n_fruit": 6, "duration": 0.5}
+    assert fixed == {"depth": 0.2, "n_fruit": 6, "duration": 0.3, "max_pebbles": 40,
+                     "fill_duration": 0.3}
     plan, runs = design(scen, params, fixed, mode="zip")
     assert [r.params["scale.c_n"] for r in runs] == [1.0, 1.0, 1.0, 1.5, 0.5]
 

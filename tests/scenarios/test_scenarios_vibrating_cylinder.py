@@ -84,3 +84,31 @@ def test_cli_lists_parameters_and_runs_with_set(tmp_path, capsys):
     ds = open_results(out, load=True)
     assert ds.attrs["scenario"] == vc.NAME
     assert ds.attrs["configuration_dict"]["duration"] == 0.05
+
+
+def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
+    # The bolted apple is kinematic: its pose must come back from the checkpoint too.
+    from producedem.scenarios import timed
+
+    p = resolve(vc.PARAMETERS, {"n_fruit": 2, "max_pebbles": 30, "duration": 0.15,
+                                "checkpoint_interval": 0.05}, vc.NAME)
+    whole = vc.run(p, tmp_path / "whole.nc")
+    build = vc.build
+
+    def killed(params, poses, filling):
+        scene = build(params, poses, filling)
+        if not filling and poses is not None:
+            def stop(s):
+                if s.time > 0.08:
+                    raise KeyboardInterrupt("killed")
+                return False
+            scene.stop = stop
+        return scene
+
+    with pytest.raises(KeyboardInterrupt):
+        timed.execute(vc.NAME, p, killed, tmp_path / "cut.nc", False, fills=True)
+    cut = open_results(tmp_path / "cut.nc", load=True)
+    assert float(cut["time"][-1]) < 0.1  # the file ends where the run was killed
+    resumed = vc.resume(p, tmp_path / "cut.nc")
+    assert np.array_equal(resumed["position"].values, whole["position"].values)
+    assert np.array_equal(resumed["peak_force"].values, whole["peak_force"].values)

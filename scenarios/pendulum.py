@@ -22,10 +22,10 @@ a straight-line impact along -x without gravity (the arm carries the impactor's 
 impactor's mass is the pendulum's *effective* mass at the impact point, ``I_pivot / L^2``, and
 its rotational inertia ``m L^2`` (about every axis) stands for the arm holding its orientation.
 The error of this: during the contact the head travels at most ``v t_c`` along its arc, so the
-arm turns by ``phi <= v t_c / L`` (reported as ``arm_rotation``; 0.01 rad at 0.5 m/s and
-10 ms). The impact direction then turns by phi (force along the line of impact changes by
-``1 - cos phi``, 5e-5) and gravity's component along the path grows to ``g sin phi`` (0.1 m/s^2
-against a contact deceleration of about 100 m/s^2): both far below 0.1 % of the peak force.
+arm turns by ``phi <= v t_c / L`` (reported as ``arm_rotation``; 0.013 rad for the sphere at
+0.5 m/s, 13 ms). The impact direction then turns by phi (the force along the line of impact
+changes by ``1 - cos phi``, 1e-4) and gravity's component along the path grows to ``m g sin
+phi``, 0.06 N by the end of the contact against a 45 N peak (0.15 %, less at the peak).
 
 The flat plate is a free body whose contact surface is a sphere of :data:`PLATE_RADIUS` (10 m),
 also its radius of curvature in R*: R* is 0.35 % below the apple's radius, which lowers the
@@ -97,7 +97,8 @@ PARAMETERS = (
                           "sqrt(2 g L (1 - cos angle))"),
     Parameter("impactor_mass", "kg", 0.5, low=0.0, low_open=True, high=100.0,
               description="effective pendulum mass at the impact point, I_pivot / L^2 (not "
-                          "in the thesis; 0.5 kg gives its 20-160 N over 0.3-1.0 m/s)"),
+                          "in the thesis; 0.5 kg gives 25-136 N over 0.3-1.0 m/s, inside "
+                          "its 20-160 N)"),
     Parameter("sphere_diameter", "m", 0.039, low=0.0, low_open=True, high=0.5,
               description="diameter of the spherical impactor (thesis 3.2.2: 39 mm)"),
     Parameter("diameter", "m", 0.0, low=0.0, high=0.5,

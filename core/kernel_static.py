@@ -228,12 +228,14 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
 
 
 @numba.njit(forceinline=True)
-def _facet_rejected(s, s0, s1, si, f_edges, f_verts, e_verts):
-    """Edge/vertex contact already represented by a face/edge contact of the same pebble."""
+def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
+    """Edge/vertex contact already represented by a face/edge contact of the same pebble
+    (``idx[:nl]``: the group's live slots, the only ones that can touch)."""
     ft = si[s, FEAT]
     fid = si[s, FEAT_ID]
     pa = si[s, A]
-    for s2 in range(s0, s1):
+    for q in range(nl):
+        s2 = idx[q]
         if s2 == s or si[s2, A] != pa or si[s2, TOUCH] == 0:
             continue
         f2 = si[s2, B]

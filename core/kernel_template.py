@@ -35,28 +35,31 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
     skipped without reading their rows."""
     ng = gptr.shape[0] - 1
     cp = sf[:, CPX:CPZ + 1]
+    gmax = 1
+    for g in range(ng):
+        gmax = max(gmax, gptr[g + 1] - gptr[g])
     for c in numba.prange(NCHUNK):
         lo, hi = _chunk(c, ng)
+        idx = np.empty(gmax, dtype=np.int64)  # the group's live slots, ascending
         for g in range(lo, hi):
             s0 = gptr[g]
             s1 = gptr[g + 1]
-            nlive = 0
+            nl = 0
             for s in range(s0, s1):
-                nlive += live[s]
-            if nlive == 0:
-                for s in range(s0, s1):
-                    act[s] = 0
-                continue
+                if live[s] == 1:
+                    idx[nl] = s
+                    nl += 1
+            if nl == 0:
+                continue  # act is 0 for slots that were not live at the last step either
             if si[s0, KIND] == FACET:
-                for s in range(s0, s1):
-                    if live[s] == 1 and si[s, TOUCH] == 1 and si[s, FEAT] != 0:
-                        if _facet_rejected(s, s0, s1, si, f_edges, f_verts, e_verts):
+                for q in range(nl):
+                    s = idx[q]
+                    if si[s, TOUCH] == 1 and si[s, FEAT] != 0:
+                        if _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
                             si[s, VALID] = 0
             removed = False
-            for s in range(s0, s1):
-                if live[s] == 0:
-                    act[s] = 0
-                    continue
+            for q in range(nl):
+                s = idx[q]
                 if si[s, PREV] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
                     act[s] = 1
                 else:
@@ -66,14 +69,16 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
             pr = si[s0, PAIR]
             red = pair_red[pr]
             pp = prd[pr]
-            for s in range(s0, s1):
-                if live[s] == 0 or si[s, VALID] == 0 or si[s, PREV] == 1:
+            for q in range(nl):
+                s = idx[q]
+                if si[s, VALID] == 0 or si[s, PREV] == 1:
                     continue
                 inherited = False
                 if si[s, KIND] == FACET:
                     # A pebble rolling from one facet onto the next keeps its contact.
-                    for s2 in range(s0, s1):
-                        if live[s2] == 1 and si[s2, A] == si[s, A] and si[s2, PREV] == 1 \
+                    for q2 in range(nl):
+                        s2 = idx[q2]
+                        if si[s2, A] == si[s, A] and si[s2, PREV] == 1 \
                                 and si[s2, VALID] == 0 and si[s2, CID] >= 0:
                             for col in (CID, LAW, ROW_A, ROW_B):
                                 si[s, col] = si[s2, col]
@@ -94,14 +99,15 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                     else:
                         si[s, LAW] = 0
             if removed:
-                for s in range(s0, s1):
-                    if live[s] == 1 and si[s, VALID] == 1 and si[s, PREV] == 1 \
-                            and si[s, LAW] == 0:
+                for q in range(nl):
+                    s = idx[q]
+                    if si[s, VALID] == 1 and si[s, PREV] == 1 and si[s, LAW] == 0:
                         if _acts(red, s, cp, act, s0, s1, pp):
                             si[s, LAW] = 1
                             act[s] = 1
-            for s in range(s0, s1):
-                if live[s] == 1 and si[s, PREV] == 1 and si[s, VALID] == 0:
+            for q in range(nl):
+                s = idx[q]
+                if si[s, PREV] == 1 and si[s, VALID] == 0:
                     _end_contact(s, si)
 
 

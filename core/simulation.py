@@ -8,6 +8,7 @@ kernel calls and records. See ``docs/core.md`` for the conventions.
 from __future__ import annotations
 
 import math
+import os
 import time as _time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -30,6 +31,13 @@ MODES = {"free": 0, "fixed": 1, "kinematic": 2}
 # TBB, which measured 3.7x slower here with a long stall at exit (docs/performance.md). An
 # explicit NUMBA_THREADING_LAYER still wins.
 numba.config.THREADING_LAYER_PRIORITY = ["omp", "workqueue", "tbb"]
+# OpenMP threads spin between parallel regions; with the default spin count, two processes on
+# two cores (a sweep, a test run beside a simulation) starve each other's spinning threads and
+# a 2-thread run measured up to 24x slower. A spin of about 20k iterations keeps back-to-back
+# regions of one step as fast (0.94 vs 0.91 ms/step, 50-clump drum) and yields the core when
+# idle. Only a default: OMP_WAIT_POLICY or GOMP_SPINCOUNT set by the user win.
+if "OMP_WAIT_POLICY" not in os.environ:
+    os.environ.setdefault("GOMP_SPINCOUNT", "20000")
 
 
 def _registry_get(kind: str, name: str):

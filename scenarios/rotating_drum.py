@@ -60,6 +60,9 @@ PARAMETERS = (
                           "own wall contact"),
     Parameter("max_impact_speed", "m/s", 2.0, low=0.0, low_open=True, high=50.0,
               description="largest impact speed expected, for the automatic time step"),
+    Parameter("steps_per_contact", "-", 100, low=50, high=10_000, type=int,
+              description="time steps per contact at max_impact_speed (automatic dt); 50 "
+                          "halves the run time for about 2 % error in damped peak forces"),
     *produce_parameters(),
     *timed.COMMON,
     *timed.FILLING,
@@ -110,6 +113,7 @@ def build(params: dict, poses, filling: bool) -> timed.Scene:
                                   max_pebbles=int(params["max_pebbles"]))
     sim = Simulation(dt=float(params["dt"]) or None,
                      max_impact_speed=float(params["max_impact_speed"]),
+                     steps_per_contact=int(params["steps_per_contact"]),
                      max_overlap=float(params["max_overlap"]))
     wall_name = params["wall_material"] or None
     turning = None if filling else motion.rotation((0.0, 0.0, 0.0), (0.0, 1.0, 0.0), rpm)

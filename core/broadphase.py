@@ -227,7 +227,7 @@ def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
 @numba.njit(cache=True)
 def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
                 pl_p, pl_n, pl_mat, ms, me_motion, me_mat, me_f0, me_f1, fv, g_lo, g_dims,
-                g_ptr_off, g_ptr, g_idx_off, g_idx, nf_cols):
+                g_ptr_off, g_ptr, g_idx_off, g_idx, nf_cols, cap_hint=0):
     """Candidate slots for the current positions.
 
     ``pl_p``/``pl_n`` current plane points and normals; meshes are searched in their reference
@@ -236,7 +236,8 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     pebble pairs are ordered by (a, b), facets by (pebble, facet).
     """
     nb = b_pos.shape[0]
-    cap = max(64, 2 * pairs.shape[0] + 2 * nb)
+    # the last build's size plus a margin: growing (copying) the table is what costs
+    cap = max(64, 2 * pairs.shape[0] + 2 * nb, cap_hint)
     si = np.full((cap, L.NI), -1, dtype=np.int64)
     gptr = np.empty(max(64, pairs.shape[0] + nb + 1), dtype=np.int64)
     ns = 0
@@ -472,27 +473,50 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     return si, sf, gptr[: ng + 1].copy()
 
 
-@numba.njit(cache=True)
-def slot_keys(si):
-    """Stable identity of each slot: (kind, a, b) packed into one int64."""
-    n = si.shape[0]
-    k = np.empty(n, dtype=np.int64)
-    for s in range(n):
-        k[s] = (si[s, L.KIND] << 60) | (si[s, L.A] << 30) | si[s, L.B]
-    return k
+@numba.njit(forceinline=True)
+def _order_key(si, s, out):
+    """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body
+    b, pebble a, pebble b), then planes by (body, plane, pebble), then facets by (mesh, body,
+    pebble, facet); every list build_slots returns is sorted by it."""
+    k = si[s, L.KIND]
+    out[0] = k
+    if k == L.PP:
+        out[1] = si[s, L.BODY_A]
+        out[2] = si[s, L.BODY_B]
+        out[3] = si[s, L.A]
+        out[4] = si[s, L.B]
+    elif k == L.PLANE:
+        out[1] = si[s, L.BODY_A]
+        out[2] = si[s, L.WALL]
+        out[3] = si[s, L.A]
+        out[4] = 0
+    else:
+        out[1] = si[s, L.WALL]
+        out[2] = si[s, L.BODY_A]
+        out[3] = si[s, L.A]
+        out[4] = si[s, L.B]
+
+
+@numba.njit(forceinline=True)
+def _compare(x, y):
+    for k in range(5):
+        if x[k] < y[k]:
+            return -1
+        if x[k] > y[k]:
+            return 1
+    return 0
 
 
 @numba.njit(cache=True)
 def transfer(old_i, old_f, new_i, new_f):
     """Copy contact state (ids, history, ledger rows) from old slots to the same new ones.
 
-    Returns (dissipation of old slots (normal, tangential, slip) [J], touching slots lost). The
-    accumulated dissipation of every old slot is returned (the new slots restart at zero).
+    Both lists are in build order (:func:`_order_key`), so one merge walk pairs them (no
+    sort). Only slots touching at the last step carry state; the others are as build_slots
+    makes them. Returns (dissipation of old slots (normal, tangential, slip) [J], touching
+    slots lost). The accumulated dissipation of every old slot is returned (the new slots
+    restart at zero).
     """
-    ko = slot_keys(old_i)
-    order = np.argsort(ko, kind="mergesort")
-    ks = ko[order]
-    kn = slot_keys(new_i)
     dn = 0.0
     dt = 0.0
     dsl = 0.0
@@ -500,23 +524,33 @@ def transfer(old_i, old_f, new_i, new_f):
         dn += old_f[s, L.DISS_N]
         dt += old_f[s, L.DISS_T]
         dsl += old_f[s, L.DISS_SLIP]
-    used = np.zeros(old_i.shape[0], dtype=np.int8)
-    for s in range(new_i.shape[0]):
-        j = np.searchsorted(ks, kn[s])
-        if j < ks.shape[0] and ks[j] == kn[s]:
-            o = order[j]
-            used[o] = 1
-            for c in (L.TOUCH, L.PREV, L.CID, L.LAW, L.ROW_A, L.ROW_B, L.FEAT, L.FEAT_ID,
-                      L.VALID, L.NEW):
-                new_i[s, c] = old_i[o, c]
-            for c in range(new_f.shape[1]):
-                new_f[s, c] = old_f[o, c]
-            new_f[s, L.DISS_N] = 0.0
-            new_f[s, L.DISS_T] = 0.0
-            new_f[s, L.DISS_SLIP] = 0.0
+    ko = np.empty(5, dtype=np.int64)
+    kn = np.empty(5, dtype=np.int64)
+    no = old_i.shape[0]
+    nn = new_i.shape[0]
     lost = 0
-    for o in range(old_i.shape[0]):
-        if used[o] == 0 and old_i[o, L.PREV] == 1:
+    j = 0
+    for o in range(no):
+        if old_i[o, L.PREV] != 1:
+            continue
+        _order_key(old_i, o, ko)
+        c = 1
+        while j < nn:
+            _order_key(new_i, j, kn)
+            c = _compare(kn, ko)
+            if c >= 0:
+                break
+            j += 1
+        if j < nn and c == 0:
+            for col in (L.TOUCH, L.PREV, L.CID, L.LAW, L.ROW_A, L.ROW_B, L.FEAT, L.FEAT_ID,
+                        L.VALID, L.NEW):
+                new_i[j, col] = old_i[o, col]
+            for col in range(new_f.shape[1]):
+                new_f[j, col] = old_f[o, col]
+            new_f[j, L.DISS_N] = 0.0
+            new_f[j, L.DISS_T] = 0.0
+            new_f[j, L.DISS_SLIP] = 0.0
+        else:
             lost += 1
     return dn, dt, dsl, lost
 

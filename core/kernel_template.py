@@ -452,11 +452,21 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
               b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
               b_ref_q, b_offmax,
               p_off, p_pos, m_state, chunk_f)
-        body_disp = 0.0
+        # Two bodies can have closed the skin between them only if their displacements sum
+        # past it: the two largest displacements (not twice the largest) decide, so one fast
+        # fruit among slow ones does not trigger rebuilds at twice its rate.
+        d1 = 0.0
+        d2 = 0.0
         for c in range(NCHUNK):
-            body_disp = max(body_disp, chunk_f[c, 1])
+            a = chunk_f[c, 1]
+            b = chunk_f[c, 2]
+            if a > d1:
+                d2 = max(d1, b)
+                d1 = a
+            elif a > d2:
+                d2 = a
         ctl_i[C_PHASE] = PHASE_MID
-        if 2.0 * body_disp > skin or body_disp + wall_disp > skin:
+        if d1 + d2 > skin or d1 + wall_disp > skin:
             ctl_i[C_STATUS] = ST_REBUILD
             return
         ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,

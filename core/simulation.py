@@ -663,7 +663,7 @@ class Simulation:
             self.p_rad, self.skin, pairs, self.pair_of, self.pl_p, self.pl_n, self.pl_mat,
             self.m_state, self.me_motion, self.me_mat, self.me_f0, self.me_f1, self.fv,
             self.g_lo, self.g_dims, self.g_ptr_off, self.g_ptr, self.g_idx_off, self.g_idx,
-            nf_cols)
+            nf_cols, 0 if self.si is None else len(self.si) * 5 // 4 + 64)
         if self.si is not None:
             dn, dtn, dsl, lost = bp.transfer(self.si, self.sf, si, sf)
             self.ctl_f[L.C_DISS_N] += dn

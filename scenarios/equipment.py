@@ -56,10 +56,9 @@ import numpy as np
 
 from producedem.core.errors import ParameterError, ProducedemError
 from producedem.core.parameters import Parameter
-from producedem.scenarios.base import Scenario
 from producedem.scenarios.config import TableList, Vector
 from producedem.scenarios.scene import produce_parameters
-from producedem.scenarios.timed import COMMON, FILLING, Scene, execute
+from producedem.scenarios.timed import COMMON, FILLING, Scene, filled_scenario
 
 NAME = "equipment"
 G = 9.81
@@ -340,21 +339,10 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                  wall_motions=[mo.fixed() if filling else m for _, m in walls])
 
 
-def run(params: dict, output=None, progress: bool = False):
-    """``Scenario.run``: fill physically, then run ``duration`` s with the walls moving."""
-    return execute(NAME, params, build, output, progress, fills=True)
-
-
-def resume(params: dict, output, progress: bool = False):
-    """``Scenario.resume``: continue an interrupted run from its results file."""
-    return execute(NAME, params, build, output, progress, resume=True, fills=True)
-
-
-SCENARIO = Scenario(
-    name=NAME,
-    description="Produce in any equipment from a TOML file: STL/OBJ or built-in walls, any "
-                "wall motion, physical filling",
-    parameters=PARAMETERS,
-    run=run,
-    resume=resume,
+SCENARIO = filled_scenario(
+    NAME,
+    "Produce in any equipment from a TOML file: STL/OBJ or built-in walls, any "
+    "wall motion, physical filling",
+    PARAMETERS,
+    build,
 )

@@ -22,7 +22,6 @@ import xarray as xr
 from producedem.core.errors import ParameterError
 from producedem.core.parameters import Parameter
 from producedem.scenarios import timed
-from producedem.scenarios.base import Scenario
 from producedem.scenarios.packing import bounding_diameter, lattice_fill
 from producedem.scenarios.scene import (
     add_fruits,
@@ -155,31 +154,19 @@ def initial_positions(params: dict, templates) -> np.ndarray:
                         jitter=0.005)
 
 
-def run(params: dict, output: str | Path | None = None, progress: bool = False,
-        resume: bool = False) -> xr.Dataset:
-    """``Scenario.run`` (and, with ``resume``, ``Scenario.resume``)."""
-    rpm_for(params)
-    return timed.execute(NAME, params, build, output, progress, resume=resume, fills=True)
-
-
-def resume(params: dict, output: str | Path, progress: bool = False) -> xr.Dataset:
-    return run(params, output, progress, resume=True)
-
-
 def rotating_drum(output: str | Path | None = None, progress: bool = False,
                   **params) -> xr.Dataset:
     """Run the rotating drum from Python: ``rotating_drum(depth=0.4, n_fruit=50, ...)``
     (parameters as in :data:`PARAMETERS`); returns the results Dataset."""
     from producedem.core.parameters import resolve
 
-    return run(resolve(PARAMETERS, params, f"scenario {NAME!r}"), output, progress)
+    return SCENARIO.run(resolve(PARAMETERS, params, f"scenario {NAME!r}"), output, progress)
 
 
-SCENARIO = Scenario(
-    name=NAME,
-    description="Produce tumbling in a rotating drum with lifters (thesis 6.4)",
-    parameters=PARAMETERS,
-    run=run,
-    resume=resume,
+SCENARIO = timed.filled_scenario(
+    NAME,
+    "Produce tumbling in a rotating drum with lifters (thesis 6.4)",
+    PARAMETERS,
+    build,
+    check=rpm_for,
 )
-

@@ -233,3 +233,38 @@ def _check_same_configuration(path: Path, params: dict) -> None:
         shown = ", ".join(f"{k}: file {old.get(k)!r}, now {new.get(k)!r}" for k in diff[:6])
         raise ParameterError(f"resume: {str(path)!r} was made with other parameters ({shown}); "
                              "resume with the file's parameters or start a new run")
+
+
+@dataclass(frozen=True)
+class FilledRun:
+    """``run``/``resume`` of a scenario that fills physically and then runs in time.
+
+    A module-level class, so the bound methods pickle for dask workers like plain functions.
+    ``check(params)`` (optional) refuses bad combinations before anything is built.
+    """
+
+    name: str
+    build: Callable
+    check: Callable | None = None
+
+    def run(self, params: dict, output: str | Path | None = None,
+            progress: bool = False) -> xr.Dataset:
+        if self.check is not None:
+            self.check(params)
+        return execute(self.name, params, self.build, output, progress, fills=True)
+
+    def resume(self, params: dict, output: str | Path, progress: bool = False) -> xr.Dataset:
+        if self.check is not None:
+            self.check(params)
+        return execute(self.name, params, self.build, output, progress, resume=True,
+                       fills=True)
+
+
+def filled_scenario(name: str, description: str, parameters, build: Callable,
+                    check: Callable | None = None):
+    """The :class:`~producedem.scenarios.base.Scenario` of a filled, timed scene."""
+    from producedem.scenarios.base import Scenario
+
+    runner = FilledRun(name, build, check)
+    return Scenario(name=name, description=description, parameters=tuple(parameters),
+                    run=runner.run, resume=runner.resume)

@@ -18,12 +18,7 @@ Damage during the settling is not recorded.
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import xarray as xr
-
 from producedem.core.parameters import Parameter
-from producedem.scenarios.base import Scenario
 from producedem.scenarios.extent import UPRIGHT, surface_extent
 from producedem.scenarios.scene import (
     add_fruits,
@@ -35,7 +30,7 @@ from producedem.scenarios.scene import (
     produce_templates,
     wall_material,
 )
-from producedem.scenarios.timed import COMMON, FILLING, Scene, execute
+from producedem.scenarios.timed import COMMON, FILLING, Scene, filled_scenario
 from producedem.scenarios.vibration import VIBRATION, closing_speed, vertical_sine
 
 NAME = "vibrating-cylinder"
@@ -105,21 +100,10 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                  duration=float(params["duration"]), wall_motions=[motion])
 
 
-def run(params: dict, output: str | Path | None = None, progress: bool = False) -> xr.Dataset:
-    """``Scenario.run``: settle, then shake for ``duration``; returns the results Dataset."""
-    return execute(NAME, params, build, output, progress, fills=True)
-
-
-def resume(params: dict, output: str | Path, progress: bool = False) -> xr.Dataset:
-    """``Scenario.resume``: continue an interrupted run from its results file."""
-    return execute(NAME, params, build, output, progress, resume=True, fills=True)
-
-
-SCENARIO = Scenario(
-    name=NAME,
-    description="Vibrating cylinder (thesis 6.3): one loose apple, or one on a bolted apple, "
-                "shaken at 8.5 Hz and 3 g in a 140 mm cylinder",
-    parameters=PARAMETERS,
-    run=run,
-    resume=resume,
+SCENARIO = filled_scenario(
+    NAME,
+    "Vibrating cylinder (thesis 6.3): one loose apple, or one on a bolted apple, "
+    "shaken at 8.5 Hz and 3 g in a 140 mm cylinder",
+    PARAMETERS,
+    build,
 )

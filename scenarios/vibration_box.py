@@ -33,14 +33,11 @@ for that speed (``fill_impact_speed``), not for the vibration's 1.1 m/s.
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from producedem.core.errors import ParameterError
 from producedem.core.parameters import Parameter
-from producedem.scenarios.base import Scenario
 from producedem.scenarios.extent import UPRIGHT, surface_extent
 from producedem.scenarios.packing import bounding_diameter, lattice_fill
 from producedem.scenarios.scene import (
@@ -53,7 +50,7 @@ from producedem.scenarios.scene import (
     random_quaternions,
     wall_material,
 )
-from producedem.scenarios.timed import COMMON, FILLING, Scene, execute
+from producedem.scenarios.timed import COMMON, FILLING, Scene, filled_scenario
 from producedem.scenarios.vibration import VIBRATION, G, closing_speed, vertical_sine
 
 NAME = "vibration-box"
@@ -177,21 +174,10 @@ def fill_impact_speed(drop: float) -> float:
     return math.sqrt(2.0 * G * drop)
 
 
-def run(params: dict, output: str | Path | None = None, progress: bool = False) -> xr.Dataset:
-    """``Scenario.run``: fill, then shake for ``duration``; returns the results Dataset."""
-    return execute(NAME, params, build, output, progress, fills=True)
-
-
-def resume(params: dict, output: str | Path, progress: bool = False) -> xr.Dataset:
-    """``Scenario.resume``: continue an interrupted run from its results file."""
-    return execute(NAME, params, build, output, progress, resume=True, fills=True)
-
-
-SCENARIO = Scenario(
-    name=NAME,
-    description="Vibration box (thesis 6.5): 80 apples in a structured or 90 in a random "
-                "packing, shaken at 8.5 Hz and 3 g for 60 s",
-    parameters=PARAMETERS,
-    run=run,
-    resume=resume,
+SCENARIO = filled_scenario(
+    NAME,
+    "Vibration box (thesis 6.5): 80 apples in a structured or 90 in a random "
+    "packing, shaken at 8.5 Hz and 3 g for 60 s",
+    PARAMETERS,
+    build,
 )

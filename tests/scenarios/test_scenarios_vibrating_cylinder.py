@@ -21,7 +21,7 @@ def shake(tmp_path_factory, n_fruit):
     out = tmp_path_factory.mktemp("cyl") / f"cyl{n_fruit}.nc"
     params = resolve(vc.PARAMETERS, {"n_fruit": n_fruit, "max_pebbles": 30, "duration": 0.3},
                      vc.NAME)
-    vc.run(params, out)
+    vc.SCENARIO.run(params, out)
     return open_results(out, load=True)
 
 
@@ -92,7 +92,7 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
 
     p = resolve(vc.PARAMETERS, {"n_fruit": 2, "max_pebbles": 30, "duration": 0.15,
                                 "checkpoint_interval": 0.05}, vc.NAME)
-    whole = vc.run(p, tmp_path / "whole.nc")
+    whole = vc.SCENARIO.run(p, tmp_path / "whole.nc")
     build = vc.build
 
     def killed(params, poses, filling):
@@ -109,6 +109,6 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
         timed.execute(vc.NAME, p, killed, tmp_path / "cut.nc", False, fills=True)
     cut = open_results(tmp_path / "cut.nc", load=True)
     assert float(cut["time"][-1]) < 0.1  # the file ends where the run was killed
-    resumed = vc.resume(p, tmp_path / "cut.nc")
+    resumed = vc.SCENARIO.resume(p, tmp_path / "cut.nc")
     assert np.array_equal(resumed["position"].values, whole["position"].values)
     assert np.array_equal(resumed["peak_force"].values, whole["peak_force"].values)

@@ -70,7 +70,7 @@ def test_too_many_for_the_structured_lattice_is_refused():
 @pytest.fixture(scope="module", params=["structured", "random"])
 def shaken(request, tmp_path_factory):
     out = tmp_path_factory.mktemp("box") / f"{request.param}.nc"
-    vb.run(params(packing=request.param, n_fruit=4, max_pebbles=20, duration=0.2), out)
+    vb.SCENARIO.run(params(packing=request.param, n_fruit=4, max_pebbles=20, duration=0.2), out)
     return open_results(out, load=True)
 
 

@@ -351,9 +351,10 @@ def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_
           p_off, p_pos, m_state, chunk_f):
     """Opening half kick (h) and drift (dt) of free bodies (velocity, rotation splitting),
     kinematic bodies to their prescribed pose; place pebbles; record the largest displacement
-    since the last rebuild in chunk_f[c, 1] (and the second largest in chunk_f[c, 2]). ``b_vp``/``b_wp`` get the velocities predicted at
-    the end of the step (half-step velocity + h * old acceleration) for velocity-dependent
-    (damping) forces, which makes them second order."""
+    since the last rebuild in chunk_f[c, 1] (and the second largest in chunk_f[c, 2]).
+    ``b_vp``/``b_wp`` get the velocities predicted at the end of the step (half-step velocity
+    + h * old acceleration) for velocity-dependent (damping) forces, which makes them second
+    order."""
     nb = b_pos.shape[0]
     for c in numba.prange(NCHUNK):
         lo, hi = _chunk(c, nb)

@@ -583,11 +583,15 @@ class Simulation:
         steps = self.MIN_STEPS_PER_CONTACT if steps_per_contact is None else steps_per_contact
         best, why = math.inf, "no contact law limits the time step"
         v = self.max_impact_speed
+        # Hoisted out of the pair loop: a run with one material per fruit (drawn parameters,
+        # producedem.variability) has n (n - 1) / 2 pairs, and these are O(bodies) each.
+        wall_mats = set(self.pl_mat.tolist()) | set(self.me_mat.tolist())
+        wave = self._wave_radius()
         for (a, c), pm in self._pair_list:
             ba = self.b_material == a
             bc = self.b_material == c
-            wall_a = a in set(self.pl_mat.tolist()) | set(self.me_mat.tolist())
-            wall_c = c in set(self.pl_mat.tolist()) | set(self.me_mat.tolist())
+            wall_a = a in wall_mats
+            wall_c = c in wall_mats
             combos = []
             if ba.any() and bc.any() and (a != c or ba.sum() > 1):
                 m1, m2 = self.b_mass[ba].min(), self.b_mass[bc].min()
@@ -613,7 +617,7 @@ class Simulation:
                             continue
                         rho = (self.b_mass[mask] /
                                (4 / 3 * math.pi * self.b_req[mask] ** 3)).max()
-                        rmin = float(self._wave_radius()[mask].min())
+                        rmin = float(wave[mask].min())
                         d = self.rayleigh_fraction * rayleigh_time(rmin, rho, g, nu)
                         if d < best:
                             best = d

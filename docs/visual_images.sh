@@ -47,4 +47,26 @@ impacts = {f"v = {v} m/s": xr.open_dataset(f"{R}/impact_v{v}.nc") for v in (0.3,
 force_time(impacts, title="impact: 70 mm sphere on a plate (Kuwabara-Kono)",
            output=f"{IMG}/impact_force_time.png")
 PY
+
+# --- the 200 mm rotating drum (a full run: about 25 minutes on 2 cores) -----------------------
+[ -f "$R/drum-200.nc" ] || producedem run rotating-drum --quiet --output "$R/drum-200.nc"
+FRUIT=$(python -c "import sys, xarray as xr; print(int(xr.open_dataset(sys.argv[1])['bv'].argmax()))" "$R/drum-200.nc")
+producedem render "$R/drum-200.nc" --output $IMG/drum_scene.png --time 30 --view 0,-1,0 \
+  --size 640x480
+producedem render "$R/drum-200.nc" --output $IMG/drum_fruit_bd.png --fruit "$FRUIT" \
+  --size 720x480
+producedem animate "$R/drum-200.nc" --output $IMG/drum.gif --view 0,-1,0 --size 320x240 \
+  --fps 8 --max-frames 40
+python - "$R" "$IMG" <<'PY'
+import sys
+
+import xarray as xr
+
+from producedem.visual.plots import bruise_histograms, depth_vs_height_dataset
+
+R, IMG = sys.argv[1], sys.argv[2]
+ds = xr.open_dataset(f"{R}/drum-200.nc")
+bruise_histograms(ds, reference="drum_200", output=f"{IMG}/drum_histograms.png")
+depth_vs_height_dataset(ds, at="start", output=f"{IMG}/drum_depth_height.png")
+PY
 echo "results in $R"

@@ -71,3 +71,16 @@ def test_animation_of_the_drum(drum_file, tmp_path):
         frames.append(np.asarray(im.convert("L"), float))
     # the lifters move between the first and the last frame
     assert np.abs(frames[-1] - frames[0]).mean() > 0.5
+
+
+def test_plots_of_the_drum_run(drum, tmp_path):
+    from producedem.visual.plots import bruise_histograms, depth_vs_height_dataset, fruit_heights
+
+    bruise_histograms(drum, reference="drum_200", output=tmp_path / "hist.png")
+    fig = depth_vs_height_dataset(drum, at="start", output=tmp_path / "depth.png")
+    for name in ("hist.png", "depth.png"):
+        img = np.asarray(Image.open(tmp_path / name).convert("L"), float)
+        assert img.std() > 5.0  # axes, bars and text drawn, not a blank canvas
+    # the heights plotted are the fruit centres' z at the first sample
+    np.testing.assert_allclose(fruit_heights(drum, "start"), drum["position"].values[0, :, 2])
+    assert fig.axes

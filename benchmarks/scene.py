@@ -80,7 +80,7 @@ def settling_box(n: int, diameter: float = DIAMETER, clump_seed: int | None = No
     pos, lo, hi = _sb.lattice(n, diameter)
     quats = None
     if clump_seed is not None:
-        quats = _sb._random_quaternions(np.random.default_rng(int(clump_seed)), n)
+        quats = _sb.random_quaternions(np.random.default_rng(int(clump_seed)), n)
     return Scene(positions=pos, lo=lo, hi=hi, diameter=diameter,
                  spacing=SPACING_FACTOR * diameter, shape=shape, orientations=quats)
 

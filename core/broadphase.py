@@ -110,6 +110,15 @@ def body_pairs(pos, rb, free, skin):
     return out[:m][idx]
 
 
+@numba.njit(forceinline=True)
+def _dist2_to_facet(x, y, z, fv, f):
+    """Squared distance [m^2] from (x, y, z) to facet ``f`` of ``fv`` (nf, 3, 3)."""
+    px, py, pz, _code = closest_on_triangle(
+        x, y, z, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2], fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
+        fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
+    return (x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2
+
+
 @numba.njit(cache=True)
 def facet_grid(fv, cell):
     """Uniform grid over facets ``fv`` (nf, 3, 3) with cells of size ``cell`` [m].
@@ -161,11 +170,7 @@ def facet_grid(fv, cell):
                         mx = lo[0] + (x + 0.5) * cell
                         my = lo[1] + (y + 0.5) * cell
                         mz = lo[2] + (z + 0.5) * cell
-                        px, py, pz, _code = closest_on_triangle(
-                            mx, my, mz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
-                            fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
-                            fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
-                        if (mx - px) ** 2 + (my - py) ** 2 + (mz - pz) ** 2 > half2:
+                        if _dist2_to_facet(mx, my, mz, fv, f) > half2:
                             continue
                         c = (x * dims[1] + y) * dims[2] + z
                         if p == 0:
@@ -388,12 +393,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                             if stamp[f] == query:
                                 continue
                             stamp[f] = query
-                            px, py, pz, ft = closest_on_triangle(
-                                bx, by, bz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
-                                fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
-                                fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
-                            d2 = (bx - px) ** 2 + (by - py) ** 2 + (bz - pz) ** 2
-                            if d2 < reach * reach:
+                            if _dist2_to_facet(bx, by, bz, fv, f) < reach * reach:
                                 cand[ncand] = f
                                 ncand += 1
             if ncand == 0:
@@ -435,12 +435,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                     if cand_n[kk, 4] > 0.0 and abs(cand_n[kk, 0] * lx + cand_n[kk, 1] * ly
                                                    + cand_n[kk, 2] * lz - cand_n[kk, 3]) >= rp:
                         continue
-                    px, py, pz, ft = closest_on_triangle(
-                        lx, ly, lz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2],
-                        fv[f, 1, 0], fv[f, 1, 1], fv[f, 1, 2],
-                        fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
-                    d2 = (lx - px) ** 2 + (ly - py) ** 2 + (lz - pz) ** 2
-                    if d2 < rp * rp:
+                    if _dist2_to_facet(lx, ly, lz, fv, f) < rp * rp:
                         found[nfound] = f
                         nfound += 1
                 for kk in range(nfound):

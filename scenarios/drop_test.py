@@ -144,7 +144,8 @@ def run(params: dict, output: str | Path | None, progress: bool) -> xr.Dataset:
     templates = produce_templates(produce, [d] * n, params["representation"], seed,
                                   n_shapes=n, max_pebbles=params["max_pebbles"])
     sim = Simulation(dt=params["dt"] or None,
-                     max_impact_speed=max(1.0, 1.5 * math.sqrt(2 * G * params["height"])))
+                     max_impact_speed=max(1.0, 1.5 * math.sqrt(2 * G * params["height"])),
+                     max_overlap=produce.max_overlap)
     pm = produce_material(produce)
     walls = []
     if target == "plate":

@@ -59,6 +59,7 @@ from producedem.scenarios.extent import UPRIGHT, surface_extent
 from producedem.scenarios.scene import (
     IMPACTOR_MATERIAL,
     configure_pairs,
+    max_overlap_for,
     produce_from_params,
     produce_material,
     produce_parameters,
@@ -179,7 +180,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     skin = 0.06 * t.r_eq  # the plate's 10 m radius must not set the default skin
     sim = Simulation(gravity=(0.0, 0.0, 0.0), dt=float(params["dt"]) or None,
                      max_impact_speed=1.5 * v, skin=skin,
-                     max_overlap=float(params["max_overlap"]))
+                     max_overlap=max_overlap_for(params, produce))
     pm = produce_material(produce)
     body = sim.add_clump((0.0, 0.0, 0.0), t.pebbles, t.mass, t.inertia, t.r_eq,
                          orientation=UPRIGHT, material=pm, mode="fixed")

@@ -26,6 +26,7 @@ from producedem.scenarios.packing import bounding_diameter, lattice_fill
 from producedem.scenarios.scene import (
     add_fruits,
     diameters,
+    max_overlap_for,
     produce_from_params,
     produce_parameters,
     produce_templates,
@@ -113,7 +114,7 @@ def build(params: dict, poses, filling: bool) -> timed.Scene:
     sim = Simulation(dt=float(params["dt"]) or None,
                      max_impact_speed=float(params["max_impact_speed"]),
                      steps_per_contact=int(params["steps_per_contact"]),
-                     max_overlap=float(params["max_overlap"]))
+                     max_overlap=max_overlap_for(params, produce))
     wall_name = params["wall_material"] or None
     turning = None if filling else motion.rotation((0.0, 0.0, 0.0), (0.0, 1.0, 0.0), rpm)
     sim.add_mesh_wall(drum, material=wall_material(wall_name), motion=turning)

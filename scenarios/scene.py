@@ -171,8 +171,9 @@ def produce_parameters():
                   description="proximity radius; 0 = the produce type's (7.5 mm for apple)"),
         Parameter("overlap", "-", "facet", type=str,
                   description="bruise-overlap strategy: facet, lens, none"),
-        Parameter("max_overlap", "-", 0.2, low=0.0, low_open=True, high=1.0,
-                  description="overlap (fraction of the body radius) that stops the run"),
+        Parameter("max_overlap", "-", 0.0, low=0.0, high=1.0,
+                  description="overlap (fraction of the body radius) that stops the run; 0 = "
+                              "the produce type's (0.2 for apple)"),
         # Biological variability (issue 10, producedem.variability, docs/variability.md).
         Parameter("parameters", "-", "mean", type=str, choices=("mean", "drawn"),
                   description="contact parameters: the produce's means, or drawn per fruit "
@@ -193,6 +194,11 @@ def produce_parameters():
                              description=f"factor on every {name} of the produce's contacts "
                                          "(sensitivity studies, thesis appendix G)"))
     return tuple(out)
+
+
+def max_overlap_for(params: Mapping, produce: ProduceType) -> float:
+    """The runaway-overlap limit of a run: the ``max_overlap`` parameter, or the produce's."""
+    return float(params.get("max_overlap", 0.0)) or float(produce.max_overlap)
 
 
 def normalize_material_names(given: Mapping, produce: str) -> dict:

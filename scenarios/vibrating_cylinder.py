@@ -24,6 +24,7 @@ from producedem.scenarios.scene import (
     add_fruits,
     configure_pairs,
     diameters,
+    max_overlap_for,
     produce_from_params,
     produce_material,
     produce_parameters,
@@ -73,7 +74,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                                   max_pebbles=params["max_pebbles"])
     motion = fixed() if filling else vertical_sine(params)
     sim = Simulation(dt=float(params["dt"]) or None, max_impact_speed=closing_speed(params),
-                     max_overlap=float(params["max_overlap"]))
+                     max_overlap=max_overlap_for(params, produce))
     mesh = cylinder(params["cylinder_diameter"], params["cylinder_height"])
     sim.add_mesh_wall(mesh, material=wall_material(None), motion=motion)
     loose, base = templates[0], 0.0

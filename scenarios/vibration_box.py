@@ -44,6 +44,7 @@ from producedem.scenarios.scene import (
     add_fruits,
     configure_pairs,
     diameters,
+    max_overlap_for,
     produce_from_params,
     produce_parameters,
     produce_templates,
@@ -158,7 +159,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
         height = max(height, top)
     motion = fixed() if filling else vertical_sine(params)
     sim = Simulation(dt=float(params["dt"]) or None, max_impact_speed=speed,
-                     max_overlap=float(params["max_overlap"]))
+                     max_overlap=max_overlap_for(params, produce))
     box = open_box(params["box_length"], params["box_width"], height)
     sim.add_mesh_wall(box, material=wall_material(None), motion=motion)
     fruits = add_fruits(sim, produce, templates, pos, quat, poses)

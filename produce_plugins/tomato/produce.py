@@ -147,6 +147,9 @@ TOMATO = ProduceType(
     size_distribution=SizeDistribution(kind="uniform", low=DIAMETER_LOW, high=DIAMETER_HIGH),
     shape_params={"aspect": ASPECT, "lobes": LOBES},
     proximity_radius=PROXIMITY_RADIUS,
+    # 37 % of the radius at the 50.3 N injury threshold, 19.3 mm deformation at failure
+    # (docs/produce/tomato.md): the runaway guard sits above what the fruit can take.
+    max_overlap=0.6,
     reference="; ".join(sources.ALL),
     provisional=True,
 )

@@ -142,3 +142,20 @@ def test_hertz_deformation_at_failure_matches_edafeadhe_uguru_red_ripe(tomato):
     kn = 4 / 3 * tomato.contacts["wall"].normal_params["E_star"] * math.sqrt(r)
     total = 2 * (50.30 / kn) ** (2 / 3)
     assert total == pytest.approx(19.32e-3, rel=0.15)
+
+
+def test_a_forty_cm_tomato_drop_runs_to_its_injury_force(tomato, registry, drop):
+    """Soft fruit sinks past 20 % of its radius legitimately: the tomato's own runaway limit
+    (``max_overlap``) lets the drop run, and its peak force matches the eq 3.3 ODE."""
+    from producedem.scenarios.drop_test import drop_test
+
+    assert tomato.max_overlap > 0.37  # the overlap at the 50.3 N injury threshold
+    d = 0.5 * (tomato.size_distribution.low + tomato.size_distribution.high)
+    ds = drop_test(produce="tomato", target="plate", height=0.4, diameter=d,
+                   representation="sphere")
+    wall = tomato.contacts["wall"]
+    pf, _, _ = drop(wall.normal_params["E_star"], wall.normal_params["c_n"], d, tomato.density,
+                    math.sqrt(2 * 9.81 * 0.4))
+    assert float(ds["peak_force"][0]) == pytest.approx(pf, rel=0.02)
+    assert pf > registry.get("damage_set", "tomato_injury").threshold
+    assert ds.sizes["bruise"] == 1  # the injury is in the ledger

@@ -326,6 +326,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     fall = math.sqrt(2.0 * G * max(top - v_all[:, 2].min(), 0.0))
     speed = fall + max(wall_speed(m, mo_) for m, mo_ in walls)
     sim = Simulation(dt=float(params["dt"]) or None, max_impact_speed=max(1.0, 1.2 * speed),
+                     steps_per_contact=int(params["steps_per_contact"]),
                      max_overlap=max_overlap_for(params, produce))
     for (mesh, motion), t in zip(walls, tables, strict=True):
         sim.add_mesh_wall(mesh, material=wall_material(t.get("material")),

@@ -79,8 +79,10 @@ DIRECTION = np.array([-1.0, 0.0, 0.0])
 
 
 def _common():
-    # 1e-4 s samples: about 100 per contact, so the sampled peak is within 2e-4 of the true one.
-    return tuple(dataclasses.replace(p, default=1e-4) if p.name == "output_interval" else p
+    # 1e-4 s samples: about 100 per contact, so the sampled peak is within 2e-4 of the true one;
+    # 100 steps per contact because the peak force is what a pendulum measures (0.3 % high).
+    finer = {"output_interval": 1e-4, "steps_per_contact": 100}
+    return tuple(dataclasses.replace(p, default=finer[p.name]) if p.name in finer else p
                  for p in COMMON)
 
 
@@ -180,6 +182,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     skin = 0.06 * t.r_eq  # the plate's 10 m radius must not set the default skin
     sim = Simulation(gravity=(0.0, 0.0, 0.0), dt=float(params["dt"]) or None,
                      max_impact_speed=1.5 * v, skin=skin,
+                     steps_per_contact=int(params["steps_per_contact"]),
                      max_overlap=max_overlap_for(params, produce))
     pm = produce_material(produce)
     body = sim.add_clump((0.0, 0.0, 0.0), t.pebbles, t.mass, t.inertia, t.r_eq,

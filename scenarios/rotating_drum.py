@@ -60,9 +60,6 @@ PARAMETERS = (
                           "own wall contact"),
     Parameter("max_impact_speed", "m/s", 2.0, low=0.0, low_open=True, high=50.0,
               description="largest impact speed expected, for the automatic time step"),
-    Parameter("steps_per_contact", "-", 100, low=50, high=10_000, type=int,
-              description="time steps per contact at max_impact_speed (automatic dt); 50 "
-                          "halves the run time for about 2 % error in damped peak forces"),
     *produce_parameters(),
     *timed.COMMON,
     *timed.FILLING,

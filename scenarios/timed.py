@@ -43,6 +43,12 @@ COMMON = (
               description="time step; 0 = automatic from the contact stiffness"),
     Parameter("seed", "-", 0, low=0, high=2**31 - 1, type=int,
               description="random seed (sizes, shapes, orientations, packing)"),
+    # 50 (the core's minimum) rather than the core's 100: these runs are long, and an apple
+    # hitting a wall at 2 m/s peaks only 1.0 % high at 50 steps (0.3 % at 100, 0.7 / 0.25 % at
+    # 1 m/s) against a 2000-step reference (tests/scenarios/test_scenarios_steps.py).
+    Parameter("steps_per_contact", "-", 50, low=50, high=10_000, type=int,
+              description="time steps per contact at the largest expected impact speed "
+                          "(sets the automatic dt)"),
 )
 
 #: Parameters of physical filling.

@@ -74,6 +74,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                                   max_pebbles=params["max_pebbles"])
     motion = fixed() if filling else vertical_sine(params)
     sim = Simulation(dt=float(params["dt"]) or None, max_impact_speed=closing_speed(params),
+                     steps_per_contact=int(params["steps_per_contact"]),
                      max_overlap=max_overlap_for(params, produce))
     mesh = cylinder(params["cylinder_diameter"], params["cylinder_height"])
     sim.add_mesh_wall(mesh, material=wall_material(None), motion=motion)

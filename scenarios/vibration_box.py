@@ -42,7 +42,6 @@ from producedem.scenarios.extent import UPRIGHT, surface_extent
 from producedem.scenarios.packing import bounding_diameter, lattice_fill
 from producedem.scenarios.scene import (
     add_fruits,
-    configure_pairs,
     diameters,
     max_overlap_for,
     produce_from_params,
@@ -139,6 +138,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     from producedem.core.simulation import Simulation
     from producedem.geometry.equipment import open_box
     from producedem.registry import get_registry
+    from producedem.variability.wiring import configure_variability
 
     reg = get_registry()
     produce = produce_from_params(params, reg)
@@ -159,15 +159,19 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
         height = max(height, top)
     motion = fixed() if filling else vertical_sine(params)
     sim = Simulation(dt=float(params["dt"]) or None, max_impact_speed=speed,
+                     steps_per_contact=int(params["steps_per_contact"]),
                      max_overlap=max_overlap_for(params, produce))
     box = open_box(params["box_length"], params["box_width"], height)
     sim.add_mesh_wall(box, material=wall_material(None), motion=motion)
-    fruits = add_fruits(sim, produce, templates, pos, quat, poses)
-    used = configure_pairs(sim, produce, walls=(None,), reduction=params["reduction"],
-                           proximity_radius=params["proximity_radius"] or None, registry=reg)
-    used += [("overlap", overlap.name), ("scenario", NAME)]
+    var = configure_variability(sim, produce, params, n, walls=(None,),
+                                reduction=params["reduction"],
+                                proximity_radius=params["proximity_radius"] or None,
+                                registry=reg)
+    fruits = add_fruits(sim, produce, templates, pos, quat, poses, materials=var.materials)
+    used = var.used + [("overlap", overlap.name), ("scenario", NAME)]
     return Scene(sim, fruits, walls=[box], used=used, overlap=overlap,
-                 duration=float(params["duration"]), wall_motions=[motion])
+                 duration=float(params["duration"]), wall_motions=[motion],
+                 recorder_kwargs=var.recorder_kwargs())
 
 
 def fill_impact_speed(drop: float) -> float:

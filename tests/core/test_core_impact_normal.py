@@ -209,3 +209,20 @@ def _print_agreement() -> None:  # pragma: no cover - documentation helper
 
 if __name__ == "__main__":  # pragma: no cover
     _print_agreement()
+
+
+@pytest.mark.parametrize("v, peak_tol", [(2.0, 1.5e-2), (1.0, 1.0e-2)])
+def test_kuwabara_kono_at_fifty_steps_per_contact(v, peak_tol):
+    """The long timed scenarios' default (scenarios/timed.py): 50 steps per Hertz contact at
+    2 m/s. An apple on a plate then peaks at most 1.5 % above the eq 3.3 ODE at 2 m/s and 1 %
+    at 1 m/s (the damping force is integrated to first order in dt), rebound within 1 %."""
+    mat = APPLE_WALL
+    m, r = ref.effective_pair(mat["radius"], mat["density"], "wall")
+    # 0.999: the core's closed-form t_c rounds a hair below the ODE's duration.
+    dt = 0.999 * ref.normal_impact(m, r, mat["E_star"], 2.0).duration_overlap / 50
+    kk = ref.normal_impact(m, r, mat["E_star"], v, c_n=3.51e-3)
+    ds = impact(target="wall", radius=mat["radius"], density=mat["density"],
+                normal_law="kuwabara_kono", E_star=mat["E_star"], c_n=3.51e-3,
+                velocity=(0.0, v), dt=dt)
+    assert _scalar(ds, "peak_force") == pytest.approx(kk.peak_force, rel=peak_tol)
+    assert _scalar(ds, "normal_velocity_after") == pytest.approx(kk.velocity_after, rel=1e-2)

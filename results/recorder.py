@@ -283,9 +283,10 @@ class RunRecorder:
         })
 
     # -- the end ---------------------------------------------------------------------------
-    def finish(self, sim, overlap) -> xr.Dataset:
+    def finish(self, sim, overlap, **attrs) -> xr.Dataset:
         """Apply the bruise-overlap strategy, write the per-fruit results, close the file and
-        return the Dataset (loaded into memory)."""
+        return the Dataset (loaded into memory); ``attrs`` are added to the file's
+        attributes."""
         rows = self._ledger_rows(sim)
         if self.ledger_transform is not None:
             rows = self.ledger_transform(rows)
@@ -302,7 +303,7 @@ class RunRecorder:
         if res.face_owner:
             self._writer.write("face_owner", np.concatenate(res.face_owner))
         self._writer.set_attrs(overlap_strategy=overlap.name, finished=1,
-                               steps=sim.step, simulated_time=sim.time)
+                               steps=sim.step, simulated_time=sim.time, **attrs)
         self._writer.checkpoint(sim.checkpoint(), {
             "step": sim.step, "time": sim.time, "samples": self._samples,
             "peak_force": self._peak.tolist(), "finished": True})

@@ -143,6 +143,7 @@ def execute(name: str, params: dict, build: Callable, output: str | Path | None,
     from producedem.results.provenance import run_attributes
     from producedem.results.recorder import RunRecorder
 
+    started = _time.perf_counter()
     seed = int(params.get("seed", 0))
     tmp = None
     if output is None:
@@ -212,7 +213,9 @@ def execute(name: str, params: dict, build: Callable, output: str | Path | None,
     finally:
         if bar is not None:
             bar.close()
-    ds = rec.finish(sim, scene.overlap)
+    # Wall-clock seconds of this process (filling included); a resumed run's says so.
+    ds = rec.finish(sim, scene.overlap, run_time=_time.perf_counter() - started,
+                    resumed=int(bool(resume)))
     if tmp is not None:
         tmp.cleanup()
     return ds

@@ -17,6 +17,9 @@ def register(sub) -> None:
                    help="folder for the results files and report.md (default: ./validation)")
     p.add_argument("--only", metavar="CASE[,CASE...]",
                    help="run only these cases (e.g. drum-200,box-random)")
+    p.add_argument("--reuse", action="store_true",
+                   help="take a case's results file already in DIR when it finished with "
+                        "exactly the case's configuration and this producedem version")
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bars")
     p.set_defaults(func=run)
 
@@ -29,6 +32,8 @@ def command_line(args) -> str:
     parts += ["--output-dir", str(args.output_dir)]
     if args.only:
         parts += ["--only", args.only]
+    if args.reuse:
+        parts.append("--reuse")
     if args.quiet:
         parts.append("--quiet")
     return " ".join(parts)
@@ -39,6 +44,6 @@ def run(args) -> int:
 
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
     path, outcomes = validate(args.output_dir, quick=args.quick, progress=not args.quiet,
-                              only=only, command=command_line(args))
+                              only=only, command=command_line(args), reuse=args.reuse)
     print(f"report written to {path}")
     return 0 if all(o.ok for o in outcomes) else 1

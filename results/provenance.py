@@ -44,3 +44,14 @@ def run_attributes(scenario: str, params: Mapping[str, object], seed: int | None
         "numba_version": numba.__version__,
         "platform": platform.platform(),
     }
+
+
+def configuration_differences(stored: str | None, params: Mapping[str, object]) -> list[str]:
+    """What differs between a file's ``configuration`` attribute and ``params``: one
+    ``"key: file X, now Y"`` per differing key (sorted), or ``["no configuration"]``."""
+    if stored is None:
+        return ["no configuration"]
+    old = json.loads(stored)
+    new = json.loads(json.dumps(dict(params), sort_keys=True, default=str))
+    return [f"{k}: file {old.get(k)!r}, now {new.get(k)!r}"
+            for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]

@@ -18,7 +18,6 @@ hands it to :func:`execute`, which
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 import tempfile
@@ -232,14 +231,14 @@ def _check_same_configuration(path: Path, params: dict) -> None:
     """Refuse to resume a file made with other parameters (the result would be neither run)."""
     if not path.is_file():
         raise ParameterError(f"resume: results file {str(path)!r} does not exist")
+    from producedem.results.provenance import configuration_differences
+
     stored = _file_attr(path, "configuration", None)
     if stored is None:
         raise ParameterError(f"resume: {str(path)!r} is not a producedem results file")
-    old = json.loads(stored)
-    new = json.loads(json.dumps(dict(params), sort_keys=True, default=str))
-    diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+    diff = configuration_differences(stored, params)
     if diff:
-        shown = ", ".join(f"{k}: file {old.get(k)!r}, now {new.get(k)!r}" for k in diff[:6])
+        shown = ", ".join(diff[:6])
         raise ParameterError(f"resume: {str(path)!r} was made with other parameters ({shown}); "
                              "resume with the file's parameters or start a new run")
 

@@ -12,7 +12,13 @@ the output folder, and ``report.md`` there holds
 - per-fruit distribution histograms like the thesis's Figures 6.9-6.14;
 - the drop tests' peak force and bruise against height;
 - clumps against spheres in the vibration box;
+- biological variability (issue 10): the 200 mm drum and the random box again with parameters
+  drawn per fruit and the random damage split, against the mean-parameter runs;
 - the run time of each case and the command that made the report.
+
+``reuse=True`` takes a case's results file already in the output folder instead of running it
+again, when that file finished with exactly the case's configuration and the same producedem
+version (a long validation can be assembled from runs made one at a time, e.g. in parallel).
 
 ``quick=True`` runs small counts for short times (:data:`QUICK`): it checks that the machinery
 works end to end in about a minute, and its numbers are not comparable with the thesis.
@@ -49,6 +55,10 @@ QUICK_DROP_HEIGHTS = (0.1, 0.3)
 QUICK = {"n_fruit": 6, "max_pebbles": 40, "duration": 0.3, "fill_duration": 0.3,
          "output_interval": 0.05, "checkpoint_interval": 0.3}
 
+#: The cases run again with biological variability (issue 10), and what changes in them.
+VARIABILITY_CASES = ("drum-200", "box-random")
+DRAWN = {"parameters": "drawn", "damage_split": "random"}
+
 #: Decimals of each quantity in the report's tables.
 DECIMALS = {"bv": 1, "ba": 1, "bd": 2, "peak_force": 1}
 LABEL = {q: f"{q.upper()} [{UNITS[q]}]" for q in QUANTITIES}
@@ -59,8 +69,9 @@ class Case:
     """One validation run: a scenario with the parameters that define the case.
 
     ``experiment`` names the thesis case of :data:`EXPERIMENTS` it is compared with (None for
-    the drop tests, which report no means); ``group`` is ``"drop"``, ``"equipment"`` or
-    ``"sphere"`` (the box with spheres instead of clumps).
+    the drop tests, which report no means); ``group`` is ``"drop"``, ``"equipment"``,
+    ``"sphere"`` (the box with spheres instead of clumps) or ``"variability"`` (drawn parameters
+    and the random split, compared with the mean-parameter case ``experiment``).
     """
 
     name: str
@@ -81,6 +92,7 @@ class Outcome:
     runtime: float = float("nan")  # s of wall-clock time
     dataset: object = None
     error: str = ""
+    reused: bool = False  # the file was already there (``reuse``), not run now
 
     @property
     def ok(self) -> bool:
@@ -99,6 +111,11 @@ def cases(quick: bool = False) -> list[Case]:
             out.append(Case(f"{name}-sphere", exp.scenario,
                             {**exp.parameters, "representation": "sphere"},
                             exp.description + ", spheres instead of clumps", name, "sphere"))
+    for name in VARIABILITY_CASES:
+        exp = EXPERIMENTS[name]
+        out.append(Case(f"{name}-drawn", exp.scenario, {**exp.parameters, **DRAWN},
+                        exp.description + ", parameters drawn per fruit, random damage split",
+                        name, "variability"))
     return out
 
 
@@ -109,9 +126,29 @@ def _given(case: Case, declared: Sequence[str], quick: bool) -> dict:
     return given
 
 
-def run_case(case: Case, output_dir: Path, quick: bool, progress: bool) -> Outcome:
-    """Run one case into ``output_dir/<name>.nc``; failures are recorded (and a traceback of an
-    unexpected one printed), not raised, so one broken case does not stop a long validation."""
+def reusable(path: Path, params: Mapping):
+    """The finished results Dataset at ``path`` if it was made with exactly ``params`` by this
+    producedem version, else None."""
+    import producedem
+    from producedem.results.provenance import configuration_differences
+    from producedem.results.recorder import open_results
+
+    try:
+        ds = open_results(path, load=True)
+    except Exception:  # unreadable (a killed writer): run the case again
+        return None
+    a = ds.attrs
+    same = (int(a.get("finished", 0)) == 1
+            and a.get("producedem_version") == producedem.__version__
+            and not configuration_differences(a.get("configuration"), params))
+    return ds if same else None
+
+
+def run_case(case: Case, output_dir: Path, quick: bool, progress: bool,
+             reuse: bool = False) -> Outcome:
+    """Run one case into ``output_dir/<name>.nc`` (or, with ``reuse``, take the file there if
+    :func:`reusable`); failures are recorded (and a traceback of an unexpected one printed),
+    not raised, so one broken case does not stop a long validation."""
     from producedem.registry import get_registry
     from producedem.scenarios.config import scenario_parameters
 
@@ -127,6 +164,11 @@ def run_case(case: Case, output_dir: Path, quick: bool, progress: bool) -> Outco
     out.given = _given(case, [p.name for p in scenario.parameters], quick)
     try:
         _, params = scenario_parameters(case.scenario, out.given)
+        ds = reusable(path, params) if reuse and path.exists() else None
+        if ds is not None:
+            out.dataset, out.reused = ds, True
+            out.runtime = float(ds.attrs.get("run_time", float("nan")))
+            return out
         if path.exists():
             path.unlink()  # a stale file of an earlier report must not be read as this run's
         t0 = time.perf_counter()
@@ -241,7 +283,7 @@ def figures(outcomes: Sequence[Outcome], output_dir: Path) -> dict[str, Path]:
     if any(o.case.group == "drop" and o.ok for o in outcomes):
         out["drop"] = _drop_figure(outcomes, output_dir / "drop_tests.png")
     for o in outcomes:
-        if o.ok and o.case.group != "drop":
+        if o.ok and o.case.group in ("equipment", "sphere"):
             path = output_dir / f"{o.case.name}_histograms.png"
             bruise_histograms(o.dataset, reference=EXPERIMENTS[o.case.experiment].means(),
                               bins=10, title=o.case.title, output=path)
@@ -300,6 +342,37 @@ def _clumps_vs_spheres(outcomes: Sequence[Outcome], quick: bool) -> list[str]:
     return lines
 
 
+def _variability(outcomes: Sequence[Outcome], output_dir: Path, quick: bool) -> list[str]:
+    from producedem.variability.report import variability_section
+
+    lines = ["## Biological variability (issue 10)", "",
+             "The thesis used the mean contact parameters and split apple-apple damage equally, "
+             "and found its simulated distributions narrower than the experiments' (thesis "
+             "6.4). Here the same cases run again with every apple's contact parameters drawn "
+             "from table 3.1's spreads (`parameters = drawn`) and each apple-apple bruise "
+             "shared by a Beta(2, 2) fraction (`damage_split = random`); docs/variability.md "
+             "gives the combination rules. Same seed as the mean-parameter run: same sizes, "
+             "shapes and filling positions.", ""]
+    by_name = {o.case.name: o for o in outcomes}
+    var = [o for o in outcomes if o.case.group == "variability"]
+    if not var:
+        return lines + ["Not run: the variability cases are not in this report.", ""]
+    for o in var:
+        base = by_name.get(o.case.experiment)
+        if base is None or not base.ok or not o.ok:
+            why = ", ".join(f"{p.case.name} did not run" for p in (base, o)
+                            if p is not None and not p.ok) or f"{o.case.experiment} not in it"
+            lines += [f"### Variability: {o.case.experiment}", "", f"No comparison: {why}.", ""]
+            continue
+        lines.append(variability_section(
+            o.case.experiment, base.dataset, o.dataset,
+            reference=EXPERIMENTS[o.case.experiment].means(),
+            figure=output_dir / f"{o.case.experiment}_variability.png"))
+    if quick:
+        lines += ["With `--quick` the spreads say nothing about the thesis's finding.", ""]
+    return lines
+
+
 def write_report(outcomes: Sequence[Outcome], output_dir: Path, command: str,
                  quick: bool) -> Path:
     """Write ``report.md`` and its PNGs into ``output_dir``; returns the report's path."""
@@ -340,7 +413,7 @@ def write_report(outcomes: Sequence[Outcome], output_dir: Path, command: str,
         lines += ["No drum or box case ran.", ""]
 
     lines += ["## Distributions per fruit (thesis Figures 6.9-6.14)", ""]
-    hist = [o for o in outcomes if o.ok and o.case.group != "drop"]
+    hist = [o for o in outcomes if o.ok and o.case.group in ("equipment", "sphere")]
     for o in hist:
         lines += [f"### {o.case.name}: {o.case.title}", "",
                   f"![{o.case.name}]({figs[o.case.name].name})", ""]
@@ -361,6 +434,7 @@ def write_report(outcomes: Sequence[Outcome], output_dir: Path, command: str,
         lines += ["No drop test ran.", ""]
 
     lines += _clumps_vs_spheres(outcomes, quick)
+    lines += _variability(outcomes, output_dir, quick)
 
     lines += ["## Runs", ""]
     run_rows = []
@@ -368,11 +442,16 @@ def write_report(outcomes: Sequence[Outcome], output_dir: Path, command: str,
         n = str(o.dataset.sizes.get("fruit", 0)) if o.ok else "-"
         sim_t = f"{_sim_time(o.dataset):.3g}" if o.ok else "-"
         rt = f"{o.runtime:.1f}" if math.isfinite(o.runtime) else "not run"
+        if o.reused:
+            rt += " (reused file)"
         run_rows.append([o.case.name, f"`{run_command(o.case, o.given)}`", n, sim_t, rt])
     lines += _table(["case", "command", "fruit", "simulated [s]", "run time [s]"], run_rows)
     total = sum(o.runtime for o in outcomes if math.isfinite(o.runtime))
-    lines += ["", f"Total run time {total:.1f} s. Results files: `<case>.nc` next to this "
-              "report (open with `producedem.open_results`).", ""]
+    lines += ["", f"Total run time {total:.1f} s. Run times are the wall-clock time of the "
+              "process that made each file (filling included); *reused file* marks a file "
+              "that was already in the folder with this case's exact configuration "
+              "(`--reuse`). Results files: `<case>.nc` next to this report (open with "
+              "`producedem.open_results`).", ""]
     path = output_dir / "report.md"
     path.write_text("\n".join(lines))
     return path
@@ -380,10 +459,12 @@ def write_report(outcomes: Sequence[Outcome], output_dir: Path, command: str,
 
 def validate(output_dir: str | Path, quick: bool = False, progress: bool = True,
              only: Sequence[str] | None = None, command: str = "producedem validate",
-             log: Callable[[str], None] | None = None) -> tuple[Path, list[Outcome]]:
+             log: Callable[[str], None] | None = None,
+             reuse: bool = False) -> tuple[Path, list[Outcome]]:
     """Run the validation cases into ``output_dir`` and write ``report.md`` there.
 
-    ``only`` restricts the run to the named cases. ``log`` receives one progress line per
+    ``only`` restricts the run to the named cases; ``reuse`` takes finished files already
+    there (:func:`reusable`). ``log`` receives one progress line per
     case (default: printed to stderr). Returns the report's path and the outcomes.
     """
     from producedem.core.errors import ParameterError
@@ -404,8 +485,8 @@ def validate(output_dir: str | Path, quick: bool = False, progress: bool = True,
     outcomes = []
     for i, case in enumerate(todo, 1):
         log(f"[{i}/{len(todo)}] {case.name}: {case.title}")
-        o = run_case(case, output_dir, quick, progress)
-        log(f"[{i}/{len(todo)}] {case.name}: " + (f"done in {o.runtime:.1f} s -> {o.path}"
-                                                   if o.ok else f"not run: {o.error}"))
+        o = run_case(case, output_dir, quick, progress, reuse)
+        done = (f"reused {o.path}" if o.reused else f"done in {o.runtime:.1f} s -> {o.path}")
+        log(f"[{i}/{len(todo)}] {case.name}: " + (done if o.ok else f"not run: {o.error}"))
         outcomes.append(o)
     return write_report(outcomes, output_dir, command, quick), outcomes

@@ -1,5 +1,6 @@
 """``producedem validate --quick``: the report's numbers are the results files' means."""
 
+import dataclasses
 import re
 
 import numpy as np
@@ -106,3 +107,48 @@ def test_quick_cases_use_the_plugin_defaults():
                                                     "representation": "sphere"}
     assert report._given(full["drum-200"], ["depth", "n_fruit", "duration"], True) == {
         "depth": 0.2, "n_fruit": 6, "duration": 0.3}
+
+
+#: The real drum, tiny, with its variability twin (drawn parameters, random split).
+TINY_200 = report.Case("drum-200", "rotating-drum",
+                       {"depth": 0.2, "n_fruit": 4, "max_pebbles": 20, "duration": 0.15,
+                        "fill_duration": 0.1}, "tiny drum", "drum-200")
+TINY_200_DRAWN = report.Case("drum-200-drawn", "rotating-drum",
+                             {**TINY_200.parameters, **report.DRAWN}, "tiny drum, drawn",
+                             "drum-200", "variability")
+
+
+def test_reuse_takes_only_files_of_the_same_configuration(tmp_path, monkeypatch, capsys):
+    todo = [TINY_200, TINY_200_DRAWN]
+    monkeypatch.setattr(report, "cases", lambda quick=False: todo)
+    out = tmp_path / "val"
+    assert main(["validate", "--quiet", "--output-dir", str(out)]) == 0
+    first = (out / "report.md").read_text()
+    assert "## Biological variability (issue 10)" in first
+    assert "### Variability: drum-200" in first and "](drum-200_variability.png)" in first
+    assert (out / "drum-200_variability.png").is_file()
+    drawn = open_results(out / "drum-200-drawn.nc", load=True)
+    assert "drawn_wall_E_star" in drawn and drawn.attrs["run_time"] > 0
+    # the table's mean per fruit is the results file's mean
+    row = [r for r in _rows(first, "BV [mm3]") if "drawn" in r[1]][0]
+    assert float(row[2].split()[0]) == pytest.approx(float(drawn["bv"].mean()), rel=1e-3)
+    mtime = (out / "drum-200.nc").stat().st_mtime_ns
+    capsys.readouterr()
+
+    assert main(["validate", "--quiet", "--reuse", "--output-dir", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert f"drum-200: reused {out / 'drum-200.nc'}" in err and "drum-200-drawn: reused" in err
+    assert (out / "drum-200.nc").stat().st_mtime_ns == mtime
+    again = (out / "report.md").read_text()
+    assert "(reused file)" in again and "--reuse" in again
+    assert _rows(again, "BV [mm3]") == _rows(first, "BV [mm3]")
+
+    # another configuration under the same name is run again, not reused
+    todo[0] = dataclasses.replace(TINY_200, parameters={**TINY_200.parameters,
+                                                         "duration": 0.1})
+    assert main(["validate", "--quiet", "--reuse", "--only", "drum-200",
+                 "--output-dir", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "drum-200: done in" in err and "reused" not in err
+    assert open_results(out / "drum-200.nc").attrs["simulated_time"] == pytest.approx(0.1,
+                                                                                      abs=1e-3)

@@ -230,6 +230,60 @@ def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
 
 
 @numba.njit(cache=True)
+def _reserve(si, n):
+    """``si`` with room for at least ``n`` rows (copied into a larger table if needed)."""
+    if n <= si.shape[0]:
+        return si
+    return _grow_i(si, n)
+
+
+@numba.njit(forceinline=True)
+def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
+    """Every column of a new slot row (the table is allocated uninitialised)."""
+    si[s, L.KIND] = kind
+    si[s, L.A] = a
+    si[s, L.B] = b
+    si[s, L.BODY_A] = body_a
+    si[s, L.BODY_B] = body_b
+    si[s, L.WALL] = wall
+    si[s, L.GROUP] = group
+    si[s, L.PAIR] = pair
+    si[s, L.TOUCH] = 0
+    si[s, L.PREV] = 0
+    si[s, L.CID] = -1
+    si[s, L.LAW] = 0
+    si[s, L.ROW_A] = -1
+    si[s, L.ROW_B] = -1
+    si[s, L.FEAT] = -1
+    si[s, L.FEAT_ID] = -1
+    si[s, L.VALID] = 0
+    si[s, L.NEW] = 0
+
+
+@numba.njit(cache=True)
+def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j, pr, group):
+    """Slots of the pebble pairs of ``near_a[:na]`` x ``near_b[:nbb]`` within ``skin``, written
+    from row ``ns``; returns the new row count, or -1 if ``si`` is full (grow it and call
+    again). The table is never regrown inside this loop: that made Numba reload it on every
+    write (rebuilds 2-3x slower)."""
+    for ka in range(na):
+        pa = near_a[ka]
+        for kb in range(nbb):
+            pb = near_b[kb]
+            d2 = 0.0
+            for k in range(3):
+                d = p_pos[pa, k] - p_pos[pb, k]
+                d2 += d * d
+            lim = p_rad[pa] + p_rad[pb] + skin
+            if d2 < lim * lim:
+                if ns >= si.shape[0]:
+                    return -1
+                _put_slot(si, ns, L.PP, pa, pb, i, j, -1, pr, group)
+                ns += 1
+    return ns
+
+
+@numba.njit(cache=True)
 def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
                 pl_p, pl_n, pl_mat, ms, me_motion, me_mat, me_f0, me_f1, fv, g_lo, g_dims,
                 g_ptr_off, g_ptr, g_idx_off, g_idx, nf_cols, cap_hint=0):
@@ -243,7 +297,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     nb = b_pos.shape[0]
     # the last build's size plus a margin: growing (copying) the table is what costs
     cap = max(64, 2 * pairs.shape[0] + 2 * nb, cap_hint)
-    si = np.full((cap, L.NI), -1, dtype=np.int64)
+    si = np.empty((cap, L.NI), dtype=np.int64)
     gptr = np.empty(max(64, pairs.shape[0] + nb + 1), dtype=np.int64)
     ns = 0
     ng = 0
@@ -273,28 +327,13 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
         na = _near_box(near_a, na, near_b, nbb, p_pos, p_rad, skin, box)
         nbb = _near_box(near_b, nbb, near_a, na, p_pos, p_rad, skin, box)
         start = ns
-        for ka in range(na):
-            pa = near_a[ka]
-            for kb in range(nbb):
-                pb = near_b[kb]
-                d2 = 0.0
-                for k in range(3):
-                    d = p_pos[pa, k] - p_pos[pb, k]
-                    d2 += d * d
-                lim = p_rad[pa] + p_rad[pb] + skin
-                if d2 < lim * lim:
-                    if ns >= si.shape[0]:
-                        si = _grow_i(si, ns + 1)
-                        si[ns:] = -1
-                    si[ns, L.KIND] = L.PP
-                    si[ns, L.A] = pa
-                    si[ns, L.B] = pb
-                    si[ns, L.BODY_A] = i
-                    si[ns, L.BODY_B] = j
-                    si[ns, L.WALL] = -1
-                    si[ns, L.PAIR] = pr
-                    si[ns, L.GROUP] = ng
-                    ns += 1
+        while True:
+            end = _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i,
+                                     j, pr, ng)
+            if end >= 0:
+                break
+            si = _grow_i(si, si.shape[0] + 1)
+        ns = end
         if ns > start:
             ng += 1
             if ng + 1 >= gptr.shape[0]:
@@ -316,22 +355,13 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
             if dc > b_rb[i] + skin:
                 continue
             start = ns
+            si = _reserve(si, ns + b_peb[i + 1] - b_peb[i])
             for pa in range(b_peb[i], b_peb[i + 1]):
                 d = 0.0
                 for k in range(3):
                     d += (p_pos[pa, k] - pl_p[w, k]) * pl_n[w, k]
                 if d < p_rad[pa] + skin:
-                    if ns >= si.shape[0]:
-                        si = _grow_i(si, ns + 1)
-                        si[ns:] = -1
-                    si[ns, L.KIND] = L.PLANE
-                    si[ns, L.A] = pa
-                    si[ns, L.B] = w
-                    si[ns, L.BODY_A] = i
-                    si[ns, L.BODY_B] = -1
-                    si[ns, L.WALL] = w
-                    si[ns, L.PAIR] = pr
-                    si[ns, L.GROUP] = ng
+                    _put_slot(si, ns, L.PLANE, pa, w, i, -1, w, pr, ng)
                     ns += 1
             if ns > start:
                 ng += 1
@@ -438,18 +468,10 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                     if _dist2_to_facet(lx, ly, lz, fv, f) < rp * rp:
                         found[nfound] = f
                         nfound += 1
+                if nfound > 0:
+                    si = _reserve(si, ns + nfound)
                 for kk in range(nfound):
-                    if ns >= si.shape[0]:
-                        si = _grow_i(si, ns + 1)
-                        si[ns:] = -1
-                    si[ns, L.KIND] = L.FACET
-                    si[ns, L.A] = pa
-                    si[ns, L.B] = found[kk]
-                    si[ns, L.BODY_A] = i
-                    si[ns, L.BODY_B] = -1
-                    si[ns, L.WALL] = m
-                    si[ns, L.PAIR] = pr
-                    si[ns, L.GROUP] = ng
+                    _put_slot(si, ns, L.FACET, pa, found[kk], i, -1, m, pr, ng)
                     ns += 1
             if ns > start:
                 ng += 1
@@ -459,11 +481,6 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                     gptr = g2
                 gptr[ng] = ns
     si = si[:ns].copy()
-    si[:, L.TOUCH] = 0
-    si[:, L.PREV] = 0
-    si[:, L.LAW] = 0
-    si[:, L.VALID] = 0
-    si[:, L.NEW] = 0
     sf = np.zeros((ns, nf_cols))
     return si, sf, gptr[: ng + 1].copy()
 

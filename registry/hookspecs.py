@@ -54,7 +54,11 @@ def producedem_produce_types() -> list:
     the contact model for each kind of contact it takes part in (``"wall"``, ``"produce"`` (same
     type), ``"impactor"``), each a ``PairContact`` naming a normal law, a tangential law with their
     parameters and the damage-correlation set that turns a contact's peak force into a bruise, and
-    the proximity radius [m] used by the ``proximity`` contact-reduction strategy.
+    the proximity radius [m] used by the ``proximity`` contact-reduction strategy. Optional:
+    ``variability``, the spread of each contact parameter across fruit (``Distribution`` objects
+    of ``producedem.materials``, keyed ``"wall.E_star"``, ``"produce.c_n"``, ...: what
+    ``parameters = drawn`` draws from, docs/variability.md), and ``max_overlap``, the overlap
+    [fraction of the radius] above which a run stops as runaway.
     """
 
 

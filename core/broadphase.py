@@ -485,6 +485,59 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     return si, sf, gptr[: ng + 1].copy()
 
 
+@numba.njit(cache=True)
+def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr,
+                   g_idx_off, g_idx, me_f0, reach):
+    """Each body's gap [m] to the nearest wall surface (planes and mesh facets, meshes in the
+    motion states ``ms``) beyond its bounding sphere, capped at ``reach`` (farther walls are
+    not searched). Negative when the bounding sphere already crosses a wall."""
+    nb = b_pos.shape[0]
+    gap = np.full(nb, reach)
+    for i in range(nb):
+        for w in range(pl_p.shape[0]):
+            dc = 0.0
+            for k in range(3):
+                dc += (b_pos[i, k] - pl_p[w, k]) * pl_n[w, k]
+            gap[i] = min(gap[i], dc - b_rb[i])
+    for m in range(me_motion.shape[0]):
+        mot = me_motion[m]
+        dw = ms[mot, 0:3]
+        qw = ms[mot, 3]
+        qx = ms[mot, 4]
+        qy = ms[mot, 5]
+        qz = ms[mot, 6]
+        cc = ms[mot, 7:10]
+        lo = g_lo[m]
+        cell = lo[3]
+        dims = g_dims[m]
+        for i in range(nb):
+            bx, by, bz = qrot_inv(qw, qx, qy, qz, b_pos[i, 0] - dw[0] - cc[0],
+                                  b_pos[i, 1] - dw[1] - cc[1], b_pos[i, 2] - dw[2] - cc[2])
+            bx += cc[0]
+            by += cc[1]
+            bz += cc[2]
+            far = b_rb[i] + gap[i]
+            if far <= 0.0:
+                continue
+            c0x = max(int(math.floor((bx - far - lo[0]) / cell)), 0)
+            c1x = min(int(math.floor((bx + far - lo[0]) / cell)), dims[0] - 1)
+            c0y = max(int(math.floor((by - far - lo[1]) / cell)), 0)
+            c1y = min(int(math.floor((by + far - lo[1]) / cell)), dims[1] - 1)
+            c0z = max(int(math.floor((bz - far - lo[2]) / cell)), 0)
+            c1z = min(int(math.floor((bz + far - lo[2]) / cell)), dims[2] - 1)
+            best2 = far * far
+            base = g_ptr_off[m]
+            for x in range(c0x, c1x + 1):
+                for y in range(c0y, c1y + 1):
+                    for z in range(c0z, c1z + 1):
+                        c = (x * dims[1] + y) * dims[2] + z
+                        for kk in range(g_ptr[base + c], g_ptr[base + c + 1]):
+                            f = g_idx[g_idx_off[m] + kk] + me_f0[m]
+                            best2 = min(best2, _dist2_to_facet(bx, by, bz, fv, f))
+            gap[i] = min(gap[i], math.sqrt(best2) - b_rb[i])
+    return gap
+
+
 @numba.njit(forceinline=True)
 def _order_key(si, s, out):
     """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body

@@ -348,10 +348,12 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
 @numba.njit(cache=True, parallel=True)
 def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
           b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax,
-          p_off, p_pos, m_state, chunk_f):
+          p_off, p_pos, m_state, chunk_f, b_rot):
     """Opening half kick (h) and drift (dt) of free bodies (velocity, rotation splitting),
-    kinematic bodies to their prescribed pose; place pebbles; record the largest displacement
-    since the last rebuild in chunk_f[c, 1] (and the second largest in chunk_f[c, 2]).
+    kinematic bodies to their prescribed pose; place pebbles; record the largest two pebble
+    displacements per chunk since the last rebuild in chunk_f[c, 1] and chunk_f[c, 2], and
+    each body's rotational part of it (farthest pebble offset x angle turned) [m] in
+    ``b_rot``.
     ``b_vp``/``b_wp`` get the velocities predicted at the end of the step (half-step velocity
     + h * old acceleration) for velocity-dependent (damping) forces, which makes them second
     order."""
@@ -424,6 +426,7 @@ def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_
                     b_wp[i, k] = ms[13 + k]
                     b_vp[i, k] = b_vel[i, k]
             else:
+                b_rot[i] = 0.0
                 continue
             qw = b_q[i, 0]
             qx = b_q[i, 1]
@@ -438,11 +441,14 @@ def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_
             dy = b_pos[i, 1] - b_ref_pos[i, 1]
             dz = b_pos[i, 2] - b_ref_pos[i, 2]
             disp = math.sqrt(dx * dx + dy * dy + dz * dz)
+            rot = 0.0
             if b_offmax[i] > 0.0:
                 rw, rx, ry, rz = qmul(b_ref_q[i, 0], -b_ref_q[i, 1], -b_ref_q[i, 2],
                                       -b_ref_q[i, 3], qw, qx, qy, qz)
                 sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
-                disp += b_offmax[i] * 2.0 * math.asin(sv)
+                rot = b_offmax[i] * 2.0 * math.asin(sv)
+            b_rot[i] = rot
+            disp += rot
             if disp > worst:
                 second = worst
                 worst = disp
@@ -467,6 +473,69 @@ def wall_displacement(m_state, m_ref, m_extent):
             d += m_extent[m] * 2.0 * math.asin(sv)
         worst = max(worst, d)
     return worst
+
+
+@numba.njit(forceinline=True)
+def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
+    """Angle [rad] turned from orientation q0 to q."""
+    rw, rx, ry, rz = qmul(q0w, -q0x, -q0y, -q0z, qw, qx, qy, qz)
+    return 2.0 * math.asin(min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0))
+
+
+@numba.njit(forceinline=True)
+def _in_mesh_frame(ms, mot, x, y, z):
+    """Point (x, y, z) in the reference frame of the mesh moved by motion state ``mot``."""
+    cx = ms[mot, 7]
+    cy = ms[mot, 8]
+    cz = ms[mot, 9]
+    lx, ly, lz = qrot_inv(ms[mot, 3], ms[mot, 4], ms[mot, 5], ms[mot, 6],
+                          x - ms[mot, 0] - cx, y - ms[mot, 1] - cy, z - ms[mot, 2] - cz)
+    return lx + cx, ly + cy, lz + cz
+
+
+@numba.njit(cache=True)
+def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
+                   m_state, m_ref, me_motion, meshes_only):
+    """True when the candidate lists may have gone stale since the last rebuild.
+
+    Bodies ``i``, ``j`` of a watched pair can have closed at most
+    ``|dx_i - dx_j| + rot_i + rot_j`` [m] of the gap between them (``dx``: translation since
+    the rebuild, ``rot``: :func:`drift`'s rotational part), against ``w_lim``: the skin for
+    pairs in the lists, the bounding-sphere gap for the others. Bodies moving together (a bed
+    carried by a drum) never close it. Against the walls, body ``i`` may close
+    ``|dx_i| + rot_i + wall_disp``; when every wall is a mesh (``meshes_only``), its motion
+    relative to each mesh, measured in the mesh's frame as the broad phase searches it, decides
+    instead. Both against ``b_wlim`` (the body's gap to the walls, at least the skin)."""
+    for k in range(w_pairs.shape[0]):
+        i = w_pairs[k, 0]
+        j = w_pairs[k, 1]
+        d2 = 0.0
+        for c in range(3):
+            d = (b_pos[i, c] - b_ref_pos[i, c]) - (b_pos[j, c] - b_ref_pos[j, c])
+            d2 += d * d
+        if math.sqrt(d2) + b_rot[i] + b_rot[j] > w_lim[k]:
+            return True
+    for i in range(b_pos.shape[0]):
+        d2 = 0.0
+        for c in range(3):
+            d = b_pos[i, c] - b_ref_pos[i, c]
+            d2 += d * d
+        if math.sqrt(d2) + b_rot[i] + wall_disp <= b_wlim[i]:
+            continue
+        if not meshes_only:
+            return True
+        for m in range(me_motion.shape[0]):
+            mot = me_motion[m]
+            x, y, z = _in_mesh_frame(m_state, mot, b_pos[i, 0], b_pos[i, 1], b_pos[i, 2])
+            x0, y0, z0 = _in_mesh_frame(m_ref, mot, b_ref_pos[i, 0], b_ref_pos[i, 1],
+                                        b_ref_pos[i, 2])
+            turn = _turned(m_ref[mot, 3], m_ref[mot, 4], m_ref[mot, 5], m_ref[mot, 6],
+                           m_state[mot, 3], m_state[mot, 4], m_state[mot, 5], m_state[mot, 6])
+            rel = math.sqrt((x - x0) ** 2 + (y - y0) ** 2 + (z - z0) ** 2) + b_rot[i] + \
+                b_offmax[i] * turn
+            if rel > b_wlim[i]:
+                return True
+    return False
 
 
 @numba.njit(cache=True)

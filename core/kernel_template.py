@@ -23,7 +23,7 @@ from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.kernel_static import (_check_bodies, _chunk, _end_contact,
     _facet_rejected, _geometry, _start_contact, contacts_geometry, drift, gather_kick,
-    update_walls, wall_displacement)
+    update_walls, wall_displacement, watch_violated)
 
 
 @numba.njit(cache=True, parallel=True)
@@ -410,7 +410,8 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             fv, f_edges, f_verts, e_verts, me_motion,
             si, sf, gptr, act, bs_ptr, bs_idx, bs_sign,
             pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion):
+            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion,
+            b_rot, w_pairs, w_lim, b_wlim, far_lim, meshes_only):
     """Advance until ctl_i[C_TARGET] steps, a rebuild is due, the ledger is full or an error.
 
     Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Returns nothing; the status is
@@ -451,10 +452,12 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
         drift(dt, 0.5 * dt, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel,
               b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
               b_ref_q, b_offmax,
-              p_off, p_pos, m_state, chunk_f)
-        # Two bodies can have closed the skin between them only if their displacements sum
-        # past it: the two largest displacements (not twice the largest) decide, so one fast
-        # fruit among slow ones does not trigger rebuilds at twice its rate.
+              p_off, p_pos, m_state, chunk_f, b_rot)
+        # Two bodies can have closed the gap between them only if their displacements sum
+        # past it. Below the skin nothing can be stale; above it, the watched pairs and the
+        # body-wall gaps of the last rebuild decide (a fruit in free flight, far from all
+        # else, does not force rebuilds), and pairs farther apart than far_lim are covered by
+        # the two largest displacements.
         d1 = 0.0
         d2 = 0.0
         for c in range(NCHUNK):
@@ -466,7 +469,10 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             elif a > d2:
                 d2 = a
         ctl_i[C_PHASE] = PHASE_MID
-        if d1 + d2 > skin or d1 + wall_disp > skin:
+        if (d1 + d2 > skin or d1 + wall_disp > skin) and (
+                d1 + d2 > far_lim or watch_violated(b_pos, b_ref_pos, b_rot, b_offmax,
+                                                     w_pairs, w_lim, b_wlim, wall_disp,
+                                                     m_state, m_ref, me_motion, meshes_only)):
             ctl_i[C_STATUS] = ST_REBUILD
             return
         ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,

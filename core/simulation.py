@@ -113,9 +113,11 @@ class Simulation:
         Largest impact speed expected [m/s], for the contact time used by the automatic step.
     steps_per_contact : int
         Steps per contact at ``max_impact_speed`` of the automatic time step (>= 50). The
-        default 100 keeps damped peak forces within 1 % of the eq 3.3 solution and elastic
-        runs within 1e-4 of energy conservation (docs/verification.md); 50 gives about 2 %. A
-        user ``dt`` is refused above the stable limit of 50 steps per contact.
+        default 100 keeps damped peak forces within 0.3 % of the eq 3.3 solution and elastic
+        runs within 1e-4 of energy conservation (docs/verification.md); 50 gives +1.0 % on the
+        peak force of an apple hitting a plate at the stated speed (the long scenarios' default,
+        tests/core/test_core_impact_normal.py). A user ``dt`` is refused above the stable limit
+        of 50 steps per contact.
     rayleigh_fraction : float
         Fraction of the Rayleigh time allowed as time step (LIGGGHTS warns above 0.2).
     skin : float or None
@@ -132,6 +134,11 @@ class Simulation:
         Largest overlap allowed, as a fraction of the smaller volume-equivalent body radius of
         the pair (0.2: an overlap past a fifth of a body's radius stops the run with a
         :class:`SimulationError`, the sign of a time step too large or wrong parameters).
+    rebuild_watch : float or None
+        How far [m] body gaps are tracked to decide when the candidate lists are rebuilt (see
+        ``_watch``): None is the larger of 4 skins and half the largest bounding radius; 0 (or
+        anything up to the skin) is the plain Verlet rule, a rebuild as soon as the two largest
+        displacements pass the skin. Results do not depend on it, only the number of rebuilds.
     """
 
     PARALLEL_MIN_WORK = 1500
@@ -140,7 +147,7 @@ class Simulation:
                  max_impact_speed: float = 3.0, steps_per_contact: int = 100,
                  rayleigh_fraction: float = 0.2, skin: float | None = None,
                  ledger_capacity: int = 1024, threads: int | None = None,
-                 max_overlap: float = 0.2) -> None:
+                 max_overlap: float = 0.2, rebuild_watch: float | None = None) -> None:
         self.gravity = _vec3(gravity, "gravity")
         self._dt_user = None if dt is None else _positive(dt, "dt", "s")
         self.max_impact_speed = _positive(max_impact_speed, "max_impact_speed", "m/s")
@@ -151,6 +158,9 @@ class Simulation:
         self._skin_user = None if skin is None else _positive(skin, "skin", "m")
         self._ledger_cap0 = max(16, int(ledger_capacity))
         self.max_overlap = _positive(max_overlap, "max_overlap", "-")
+        if rebuild_watch is not None and not (float(rebuild_watch) >= 0.0):
+            raise ParameterError(f"rebuild_watch = {rebuild_watch!r} m must be >= 0 or None")
+        self._watch_user = None if rebuild_watch is None else float(rebuild_watch)
         if threads is not None and not (isinstance(threads, int) and threads >= 1):
             raise ParameterError(f"threads = {threads!r} must be a positive integer or None")
         self.threads = threads
@@ -409,6 +419,10 @@ class Simulation:
         self.l_f = np.zeros((self._ledger_cap0, L.LF))
         self.chunk_f = np.zeros((L.NCHUNK, 4))
         self.chunk_i = np.zeros((L.NCHUNK, 4), dtype=np.int64)
+        # Rebuild watch (see _watch): how far beyond the skin body gaps are tracked.
+        self.b_rot = np.zeros(self.nb)
+        self.watch_reach = (max(4.0 * self.skin, 0.5 * float(self.b_rb.max()))
+                            if self._watch_user is None else max(self._watch_user, self.skin))
         t0 = _time.perf_counter()
         self._kernel = codegen.load_kernel(self._nlaws, self._tlaws, self._reds, self._dsets)
         grouped = bool(counts.max() > 1 or len(self._meshes) > 0)
@@ -681,8 +695,35 @@ class Simulation:
         self.b_ref_pos = self.b_pos.copy()
         self.b_ref_q = self.b_q.copy()
         self.m_ref = self.m_state.copy()
+        self._watch()
         self.ctl_i[L.C_REBUILDS] += 1
         self.timings["rebuild"] += _time.perf_counter() - t0
+
+    def _watch(self) -> None:
+        """What decides the next rebuild, from the bodies and walls as the lists were built.
+
+        The lists stay valid while no two bodies have moved by more than the gap they had to
+        cover: the skin for body pairs in the lists, the bounding-sphere gap for pairs within
+        ``watch_reach`` that are not, ``watch_reach`` (via the two largest displacements) for
+        all others; against the walls, each body's gap to them, at least the skin. With only
+        the skin, one fruit in free flight makes every step a rebuild candidate; a tumbling
+        drum rebuilt 2-4x more often than needed."""
+        reach = self.watch_reach
+        if reach <= self.skin:  # the plain Verlet rule
+            self.w_pairs = np.zeros((0, 2), dtype=np.int64)
+            self.w_lim = np.zeros(0)
+            self.b_wlim = np.full(self.nb, self.skin)
+            return
+        wp = bp.body_pairs(self.b_pos, self.b_rb, self.b_free, reach)
+        d = np.sqrt(((self.b_pos[wp[:, 0]] - self.b_pos[wp[:, 1]]) ** 2).sum(axis=1)) \
+            - self.b_rb[wp[:, 0]] - self.b_rb[wp[:, 1]]
+        self.w_pairs = np.ascontiguousarray(wp)
+        self.w_lim = np.clip(d, self.skin, reach)
+        gaps = bp.body_wall_gaps(self.b_pos, self.b_rb, self.pl_p, self.pl_n, self.m_state,
+                                 self.me_motion, self.fv, self.g_lo, self.g_dims,
+                                 self.g_ptr_off, self.g_ptr, self.g_idx_off, self.g_idx,
+                                 self.me_f0, reach)
+        self.b_wlim = np.clip(gaps, self.skin, reach)
 
     def _compact_slots(self) -> None:
         """The kernel's compact per-slot columns: pebbles and kind (read every step for every
@@ -712,7 +753,9 @@ class Simulation:
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
                 self.chunk_i, self.live, self.s_pa, self.s_pb, self.s_kind, self.f_plane,
-                self.f_motion)
+                self.f_motion, self.b_rot, self.w_pairs, self.w_lim, self.b_wlim,
+                self.watch_reach, self.watch_reach > self.skin and len(self.pl_p) == 0
+                and len(self.me_motion) > 0)
 
     def prepare(self) -> None:
         """Check the set-up, choose dt, compile (or load) the kernel and build the lists."""
@@ -920,7 +963,8 @@ class Simulation:
     _CK = ("b_pos", "b_vel", "b_q", "b_L", "b_omega", "b_vp", "b_wp", "b_force", "b_torque",
            "b_ref_pos",
            "b_ref_q", "p_pos", "m_state", "m_ref", "pl_p", "pl_n", "si", "sf", "gptr", "act",
-           "bs_ptr", "bs_idx", "bs_sign", "l_i", "l_f", "ctl_i", "ctl_f")
+           "bs_ptr", "bs_idx", "bs_sign", "l_i", "l_f", "ctl_i", "ctl_f", "w_pairs", "w_lim",
+           "b_wlim")
 
     def checkpoint(self) -> dict[str, np.ndarray]:
         """The complete dynamic state (bodies, contacts with history, ledger, time, step) as
@@ -934,14 +978,20 @@ class Simulation:
     def restore(self, state: Mapping[str, np.ndarray]) -> None:
         """Resume from :meth:`checkpoint` output (same bodies, walls and pairs)."""
         self.prepare()
-        missing = [k for k in self._CK if k not in state]
+        watch = ("w_pairs", "w_lim", "b_wlim")
+        missing = [k for k in self._CK if k not in state and k not in watch]
         if missing:
             raise ParameterError(f"checkpoint lacks {', '.join(missing)}")
         if int(state["n_bodies"]) != self.nb:
             raise ParameterError(f"checkpoint has {int(state['n_bodies'])} bodies, this "
                                  f"simulation {self.nb}")
         for k in self._CK:
-            setattr(self, k, np.array(state[k]).copy())
+            if k in state:
+                setattr(self, k, np.array(state[k]).copy())
         self.dt = float(state["dt"])
         self._compact_slots()
+        if any(k not in state for k in watch):
+            # a checkpoint of producedem before the rebuild watch: rebuild the lists now
+            self._rebuild()
+        self.w_pairs = np.ascontiguousarray(self.w_pairs, dtype=np.int64).reshape(-1, 2)
 

@@ -1,0 +1,63 @@
+"""The rebuild watch (Simulation._watch, kernel_static.watch_violated): candidate lists are
+rebuilt only when some pair of bodies, or a body and the walls, may have closed the gap they
+had, measured relative to each other. Changing when lists are rebuilt must not change a single
+bit of the trajectory, only the number of rebuilds; the plain Verlet rule (rebuild_watch=0)
+is the reference."""
+
+import numpy as np
+
+from producedem.core import layout as L
+from producedem.core import motion
+from producedem.core.simulation import Simulation
+from producedem.geometry.equipment import open_box
+
+R = 0.035
+KK = {"E_star": 2.87e6, "c_n": 3.51e-3}
+MT = {"G_star": 565e3, "friction": 0.34}
+
+
+def _scene(watch):
+    """A vibrating open box (8.5 Hz, 1 g) with four balls resting on its floor, and a fifth
+    thrown across the room at 4 m/s, far above everything."""
+    sim = Simulation(dt=4e-5, skin=1e-3, rebuild_watch=watch)
+    sim.add_mesh_wall(open_box(0.4, 0.3, 0.2), motion=motion.sine((0, 0, 1), 8.5,
+                                                                  peak_acceleration=9.81))
+    for k in range(4):
+        sim.add_sphere((-0.12 + 0.08 * k, 0.0, R + 1e-4), R, 778.0, material="ball")
+    flyer = sim.add_sphere((-3.0, 0.0, 3.0), R, 778.0, material="ball",
+                           velocity=(4.0, 0.0, 0.0))
+    sim.set_pair("ball", "wall", "kuwabara_kono", KK, "mindlin", MT)
+    sim.set_pair("ball", "ball", "kuwabara_kono", KK, "mindlin", MT)
+    return sim, flyer
+
+
+def test_watch_changes_rebuilds_not_the_trajectory():
+    runs = {}
+    for watch in (0.0, None):
+        sim, _ = _scene(watch)
+        sim.run(steps=3000)
+        runs[watch] = (sim.b_pos.copy(), sim.b_vel.copy(), sim.b_q.copy(),
+                       int(sim.ctl_i[L.C_REBUILDS]), sim.contacts())
+    plain, watched = runs[0.0], runs[None]
+    for a, b in zip(plain[:3], watched[:3], strict=True):
+        assert np.array_equal(a, b)
+    assert np.array_equal(plain[4]["id"], watched[4]["id"])
+    # the flyer alone forced a rebuild every ~6 steps under the plain rule; the balls riding
+    # the box (relative displacement ~0) and the far-away flyer now force almost none
+    assert plain[3] > 400
+    assert watched[3] < plain[3] / 10
+
+
+def test_a_watched_pair_still_rebuilds_before_contact():
+    """Two balls approaching head-on: the watch must rebuild in time for their contact, so
+    the collision happens exactly as with the plain rule."""
+    out = []
+    for watch in (0.0, None):
+        sim = Simulation(dt=4e-5, skin=1e-3, rebuild_watch=watch, gravity=(0, 0, 0))
+        sim.add_sphere((0.0, 0.0, 0.0), R, 778.0, material="ball", velocity=(1.5, 0, 0))
+        sim.add_sphere((0.2, 0.0, 0.0), R, 778.0, material="ball", velocity=(-1.5, 0, 0))
+        sim.set_pair("ball", "ball", "kuwabara_kono", KK, "mindlin", MT)
+        sim.run(steps=2000)
+        out.append(sim.b_vel.copy())
+    assert np.array_equal(out[0], out[1])
+    assert out[1][0, 0] < 0 < out[1][1, 0]  # they did collide and rebound

@@ -107,7 +107,9 @@ CONTACT_PARAMETERS = Study(
     ),
     defaults={"scale.E_star": 1.0, "scale.G_star": 1.0, "scale.c_n": 1.0},
     experiment=EXPERIMENT_DRUM_200,
-    fixed=DRUM_200,
+    # The thesis's 7.5 mm stated as table G.1 states it: the optimal case is then the very
+    # run of G.1's "PR = 7.5 mm" (same configuration hash), which a shared store runs once.
+    fixed={**DRUM_200, "proximity_radius": 0.0075},
     quick={"n_fruit": 6, "duration": 0.3, "max_pebbles": 40, "fill_duration": 0.3},
     optional=("scale.G_star",),
 )

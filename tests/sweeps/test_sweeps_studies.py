@@ -66,11 +66,11 @@ def test_study_refuses_a_scenario_without_its_parameters():
 
 def test_optional_parameters_are_omitted_and_recorded():
     scen = _declaring("depth", "scale.E_star", "scale.c_n", "n_fruit", "duration",
-                      "max_pebbles", "fill_duration")
+                      "max_pebbles", "fill_duration", "proximity_radius")
     params, fixed, omitted = study_sweep_arguments(CONTACT_PARAMETERS, scen, quick=True)
     assert omitted == ["scale.G_star"] and set(params) == {"scale.E_star", "scale.c_n"}
-    assert fixed == {"depth": 0.2, "n_fruit": 6, "duration": 0.3, "max_pebbles": 40,
-                     "fill_duration": 0.3}
+    assert fixed == {"depth": 0.2, "proximity_radius": 0.0075, "n_fruit": 6, "duration": 0.3,
+                     "max_pebbles": 40, "fill_duration": 0.3}
     plan, runs = design(scen, params, fixed, mode="zip")
     assert [r.params["scale.c_n"] for r in runs] == [1.0, 1.0, 1.0, 1.5, 0.5]
 
@@ -113,3 +113,21 @@ def test_quick_study_runs_on_the_drum(name, local_client, tmp_path):
     assert (ds["status"] == "ok").all(), ds["error"].values
     assert ds.sizes["run"] == len(get_study(name).cases)
     plot_study(ds, tmp_path / f"{name}.png")
+
+
+def test_the_two_studies_share_their_reference_run():
+    """G.3's optimal case is G.1's PR = 7.5 mm: one configuration hash, so one run in a store
+    the two studies share (an hour of CPU less for the pair of full studies)."""
+    if not _has_drum():
+        pytest.skip("needs the rotating-drum scenario")
+    from producedem.registry import get_registry
+    from producedem.sweeps.store import configuration_hash
+
+    scen = get_registry().get("scenario", "rotating-drum")
+    keys = []
+    for study in (PROXIMITY_RADIUS, CONTACT_PARAMETERS):
+        params, fixed, _ = study_sweep_arguments(study, scen)
+        _, runs = design(scen, params, fixed, mode="zip")
+        keys.append([configuration_hash(scen.name, r.params, r.seed) for r in runs])
+    assert keys[0][0] == keys[1][0]
+    assert len(set(keys[0]) | set(keys[1])) == len(keys[0]) + len(keys[1]) - 1

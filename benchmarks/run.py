@@ -85,10 +85,11 @@ def ensure_peers() -> dict[str, str]:
 
 
 def default_skin(min_radius: float, body_radius: float) -> float:
-    """producedem's default Verlet skin [m]: the larger of a quarter of the smallest pebble
-    radius and 6 % of the body radius (``producedem.core.simulation.Simulation``); the peers
-    get the same."""
-    return max(0.25 * min_radius, 0.06 * body_radius)
+    """producedem's default Verlet skin [m] (``Simulation.default_skin``); the peers get the
+    same."""
+    from producedem.core.simulation import Simulation
+
+    return Simulation.default_skin(min_radius, body_radius)
 
 
 def per_step(runs: dict[int, list[dict]], n1: int, n2: int) -> dict:

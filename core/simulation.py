@@ -121,7 +121,7 @@ class Simulation:
     rayleigh_fraction : float
         Fraction of the Rayleigh time allowed as time step (LIGGGHTS warns above 0.2).
     skin : float or None
-        Verlet skin [m]; default the larger of a quarter of the smallest pebble radius and 6 %
+        Verlet skin [m]; default the larger of a quarter of the smallest pebble radius and 4.5 %
         of the smallest free body's volume-equivalent radius.
     ledger_capacity : int
         Initial number of damage-ledger rows (grown automatically).
@@ -142,6 +142,12 @@ class Simulation:
     """
 
     PARALLEL_MIN_WORK = 1500
+
+    @staticmethod
+    def default_skin(min_pebble_radius: float, body_radius: float) -> float:
+        """The default Verlet skin [m]: the larger of a quarter of the smallest pebble radius
+        and 4.5 % of the smallest free body's volume-equivalent radius (both in m)."""
+        return max(0.25 * min_pebble_radius, 0.045 * body_radius)
 
     def __init__(self, gravity=(0.0, 0.0, -9.81), dt: float | None = None,
                  max_impact_speed: float = 3.0, steps_per_contact: int = 100,
@@ -406,10 +412,11 @@ class Simulation:
         else:
             # A quarter of the smallest pebble suits spheres, but a 375-pebble apple's smallest
             # pebble gives a 0.4 mm skin and a rebuild every ~50 steps; 6 % of the body radius
-            # (2 mm for a 65 mm apple) measured 3x faster per step for 50 such clumps.
+            # measured 3x faster per step for 50 such clumps, and 4.5 % (1.2 mm in the drum)
+            # 11 % faster again than 6 % once rebuilds got cheap (docs/performance.md).
             free = self.b_mode == 0
             r_body = float(self.b_req[free].min() if free.any() else self.b_req.min())
-            self.skin = max(0.25 * float(self.p_rad.min()), 0.06 * r_body)
+            self.skin = self.default_skin(float(self.p_rad.min()), r_body)
         self._finalize_grids()
         self.ctl_i = np.zeros(L.NCI, dtype=np.int64)
         self.ctl_f = np.zeros(L.NCF)

@@ -16,10 +16,10 @@ KK = {"E_star": 2.87e6, "c_n": 3.51e-3}
 MT = {"G_star": 565e3, "friction": 0.34}
 
 
-def _scene(watch):
+def _scene(watch, skin=1e-3):
     """A vibrating open box (8.5 Hz, 1 g) with four balls resting on its floor, and a fifth
     thrown across the room at 4 m/s, far above everything."""
-    sim = Simulation(dt=4e-5, skin=1e-3, rebuild_watch=watch)
+    sim = Simulation(dt=4e-5, skin=skin, rebuild_watch=watch)
     sim.add_mesh_wall(open_box(0.4, 0.3, 0.2), motion=motion.sine((0, 0, 1), 8.5,
                                                                   peak_acceleration=9.81))
     for k in range(4):
@@ -61,3 +61,13 @@ def test_a_watched_pair_still_rebuilds_before_contact():
         out.append(sim.b_vel.copy())
     assert np.array_equal(out[0], out[1])
     assert out[1][0, 0] < 0 < out[1][1, 0]  # they did collide and rebound
+
+
+def test_the_skin_changes_rebuilds_not_the_trajectory():
+    out = []
+    for skin in (0.4e-3, 3e-3):
+        sim, _ = _scene(0.0, skin)
+        sim.run(steps=1500)
+        out.append((sim.b_pos.copy(), sim.b_omega.copy(), int(sim.ctl_i[L.C_REBUILDS])))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+    assert out[0][2] > out[1][2]

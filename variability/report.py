@@ -73,7 +73,8 @@ def _histograms(mean_runs, drawn_runs, reference, path: Path, title: str) -> Non
         for source, style in zip(reference or {}, ("-", "--"), strict=False):
             value = reference[source].get(name)
             if value is not None:
-                ax.axvline(value, color="k", ls=style, label=f"thesis {source} mean")
+                label = f"{source} mean" if "thesis" in source else f"thesis {source} mean"
+                ax.axvline(value, color="k", ls=style, label=label)
         ax.set_xlabel(f"{name.upper()} per fruit [{unit}]")
         ax.set_ylabel("fruit")
     axes[0].legend(fontsize=7)

@@ -91,19 +91,20 @@ def phases(sim, calls: int) -> dict:
         k.drift(dt, 0.5 * dt, s.gravity, s.b_invm, s.b_force, s.b_torque, s.b_mode, s.b_motion,
                 s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega, s.b_vp, s.b_wp, s.b_inertia,
                 s.b_pos0, s.b_q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off,
-                s.p_pos, s.m_state, s.chunk_f)
+                s.p_pos, s.m_state, s.chunk_f, s.b_rot)
 
     def forces():
         k._forces(s.ctl_i, s.ctl_f, dt, s.si, s.sf, s.gptr, s.act, s.p_pos, s.p_rad, s.b_pos,
                   s.b_vel, s.b_omega, s.b_vp, s.b_wp, s.b_q, s.b_invm, s.b_req, s.m_state,
                   s.pl_motion, s.me_motion, s.pl_p, s.pl_n, s.fv, s.f_edges, s.f_verts,
                   s.e_verts, s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg, s.pn, s.pt,
-                  s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i)
+                  s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i, s.live, s.s_pa,
+                  s.s_pb, s.s_kind, s.f_plane, s.f_motion)
 
     def kick():
         k.gather_kick(0.5 * dt, s.gravity, s.si, s.sf, s.bs_ptr, s.bs_idx, s.bs_sign, s.b_pos,
                       s.p_pos, s.p_rad, s.b_force, s.b_torque, s.b_mode, s.b_vel, s.b_L,
-                      s.b_omega, s.b_q, s.b_invm, s.b_inertia, s.chunk_i)
+                      s.b_omega, s.b_q, s.b_invm, s.b_inertia, s.chunk_i, s.live)
 
     def rebuild():
         s._rebuild()

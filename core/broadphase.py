@@ -15,7 +15,7 @@ import numba
 import numpy as np
 
 from producedem.core import layout as L
-from producedem.core.rigid import qrot_inv
+from producedem.core.motion import to_reference
 from producedem.core.trigeom import closest_on_triangle
 
 
@@ -380,12 +380,6 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     query = 0
     for m in range(me_motion.shape[0]):
         mot = me_motion[m]
-        dw = ms[mot, 0:3]
-        qw = ms[mot, 3]
-        qx = ms[mot, 4]
-        qy = ms[mot, 5]
-        qz = ms[mot, 6]
-        cc = ms[mot, 7:10]
         lo = g_lo[m]
         cell = lo[3]
         dims = g_dims[m]
@@ -396,11 +390,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
             if pr < 0:
                 continue
             # body centre in the mesh's reference frame
-            bx, by, bz = qrot_inv(qw, qx, qy, qz, b_pos[i, 0] - dw[0] - cc[0],
-                                  b_pos[i, 1] - dw[1] - cc[1], b_pos[i, 2] - dw[2] - cc[2])
-            bx += cc[0]
-            by += cc[1]
-            bz += cc[2]
+            bx, by, bz = to_reference(ms, mot, b_pos[i, 0], b_pos[i, 1], b_pos[i, 2])
             reach = b_rb[i] + skin
             c0x = int(math.floor((bx - reach - lo[0]) / cell))
             c1x = int(math.floor((bx + reach - lo[0]) / cell))
@@ -452,11 +442,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 cand_n[kk, 4] = 1.0 if nn > 0.0 else 0.0
             start = ns
             for pa in range(b_peb[i], b_peb[i + 1]):
-                lx, ly, lz = qrot_inv(qw, qx, qy, qz, p_pos[pa, 0] - dw[0] - cc[0],
-                                      p_pos[pa, 1] - dw[1] - cc[1], p_pos[pa, 2] - dw[2] - cc[2])
-                lx += cc[0]
-                ly += cc[1]
-                lz += cc[2]
+                lx, ly, lz = to_reference(ms, mot, p_pos[pa, 0], p_pos[pa, 1], p_pos[pa, 2])
                 rp = p_rad[pa] + skin
                 nfound = 0
                 for kk in range(ncand):
@@ -501,21 +487,11 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
             gap[i] = min(gap[i], dc - b_rb[i])
     for m in range(me_motion.shape[0]):
         mot = me_motion[m]
-        dw = ms[mot, 0:3]
-        qw = ms[mot, 3]
-        qx = ms[mot, 4]
-        qy = ms[mot, 5]
-        qz = ms[mot, 6]
-        cc = ms[mot, 7:10]
         lo = g_lo[m]
         cell = lo[3]
         dims = g_dims[m]
         for i in range(nb):
-            bx, by, bz = qrot_inv(qw, qx, qy, qz, b_pos[i, 0] - dw[0] - cc[0],
-                                  b_pos[i, 1] - dw[1] - cc[1], b_pos[i, 2] - dw[2] - cc[2])
-            bx += cc[0]
-            by += cc[1]
-            bz += cc[2]
+            bx, by, bz = to_reference(ms, mot, b_pos[i, 0], b_pos[i, 1], b_pos[i, 2])
             far = b_rb[i] + gap[i]
             if far <= 0.0:
                 continue

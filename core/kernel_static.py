@@ -45,7 +45,7 @@ from producedem.core.layout import (
     A,
     B,
 )
-from producedem.core.motion import motion_state
+from producedem.core.motion import motion_state, to_reference
 from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
@@ -205,15 +205,9 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
                 pa = s_pa[s]
                 f = s_pb[s]
                 mot = f_motion[f]
-                cx = m_state[mot, 7]
-                cy = m_state[mot, 8]
-                cz = m_state[mot, 9]
-                lx, ly, lz = qrot_inv(m_state[mot, 3], m_state[mot, 4], m_state[mot, 5],
-                                      m_state[mot, 6], p_pos[pa, 0] - m_state[mot, 0] - cx,
-                                      p_pos[pa, 1] - m_state[mot, 1] - cy,
-                                      p_pos[pa, 2] - m_state[mot, 2] - cz)
-                d = f_plane[f, 0] * (lx + cx) + f_plane[f, 1] * (ly + cy) + \
-                    f_plane[f, 2] * (lz + cz) - f_plane[f, 3]
+                lx, ly, lz = to_reference(m_state, mot, p_pos[pa, 0], p_pos[pa, 1],
+                                          p_pos[pa, 2])
+                d = f_plane[f, 0] * lx + f_plane[f, 1] * ly + f_plane[f, 2] * lz - f_plane[f, 3]
                 if abs(d) >= p_rad[pa]:
                     continue
             r = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
@@ -482,17 +476,6 @@ def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
     return 2.0 * math.asin(min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0))
 
 
-@numba.njit(forceinline=True)
-def _in_mesh_frame(ms, mot, x, y, z):
-    """Point (x, y, z) in the reference frame of the mesh moved by motion state ``mot``."""
-    cx = ms[mot, 7]
-    cy = ms[mot, 8]
-    cz = ms[mot, 9]
-    lx, ly, lz = qrot_inv(ms[mot, 3], ms[mot, 4], ms[mot, 5], ms[mot, 6],
-                          x - ms[mot, 0] - cx, y - ms[mot, 1] - cy, z - ms[mot, 2] - cz)
-    return lx + cx, ly + cy, lz + cz
-
-
 @numba.njit(cache=True)
 def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
                    m_state, m_ref, me_motion, meshes_only):
@@ -526,8 +509,8 @@ def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wa
             return True
         for m in range(me_motion.shape[0]):
             mot = me_motion[m]
-            x, y, z = _in_mesh_frame(m_state, mot, b_pos[i, 0], b_pos[i, 1], b_pos[i, 2])
-            x0, y0, z0 = _in_mesh_frame(m_ref, mot, b_ref_pos[i, 0], b_ref_pos[i, 1],
+            x, y, z = to_reference(m_state, mot, b_pos[i, 0], b_pos[i, 1], b_pos[i, 2])
+            x0, y0, z0 = to_reference(m_ref, mot, b_ref_pos[i, 0], b_ref_pos[i, 1],
                                         b_ref_pos[i, 2])
             turn = _turned(m_ref[mot, 3], m_ref[mot, 4], m_ref[mot, 5], m_ref[mot, 6],
                            m_state[mot, 3], m_state[mot, 4], m_state[mot, 5], m_state[mot, 6])

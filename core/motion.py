@@ -15,6 +15,7 @@ import numba
 import numpy as np
 
 from producedem.core.errors import ParameterError
+from producedem.core.rigid import qrot_inv
 
 FIXED, CONSTANT_VELOCITY, SINE, ROTATION = 0, 1, 2, 3
 NPAR = 8
@@ -87,6 +88,18 @@ def rotation(center, axis, rpm: float) -> Motion:
     if not math.isfinite(rpm):
         raise ParameterError(f"rpm = {rpm!r} must be finite")
     return Motion(ROTATION, (*c, *a, rpm * 2 * math.pi / 60.0))
+
+
+@numba.njit(forceinline=True)
+def to_reference(ms, mot, x, y, z):
+    """Point (x, y, z) [m] mapped back to the reference (t = 0) frame of the motion whose state
+    is row ``mot`` of ``ms``: ``x0 = c + R^-1 (x - d - c)``. Meshes are searched there."""
+    cx = ms[mot, 7]
+    cy = ms[mot, 8]
+    cz = ms[mot, 9]
+    lx, ly, lz = qrot_inv(ms[mot, 3], ms[mot, 4], ms[mot, 5], ms[mot, 6],
+                          x - ms[mot, 0] - cx, y - ms[mot, 1] - cy, z - ms[mot, 2] - cz)
+    return lx + cx, ly + cy, lz + cz
 
 
 @numba.njit(cache=True)

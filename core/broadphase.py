@@ -26,6 +26,16 @@ def _grow_i(a, n):
     return b
 
 
+@numba.njit(forceinline=True)
+def _dist2(x, i, y, j):
+    """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
+    d2 = 0.0
+    for k in range(3):
+        d = x[i, k] - y[j, k]
+        d2 += d * d
+    return d2
+
+
 @numba.njit(cache=True)
 def body_pairs(pos, rb, free, skin):
     """Pairs (i < j) of bodies whose bounding spheres are within ``skin`` [m], at least one
@@ -93,12 +103,8 @@ def body_pairs(pos, rb, free, skin):
                         j = order[kk]
                         if j <= i or (free[i] == 0 and free[j] == 0):
                             continue
-                        d2 = 0.0
-                        for k in range(3):
-                            d = pos[i, k] - pos[j, k]
-                            d2 += d * d
                         lim = rb[i] + rb[j] + skin
-                        if d2 < lim * lim:
+                        if _dist2(pos, i, pos, j) < lim * lim:
                             if m >= out.shape[0]:
                                 out = _grow_i(out, m + 1)
                             out[m, 0] = i
@@ -270,12 +276,8 @@ def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j
         pa = near_a[ka]
         for kb in range(nbb):
             pb = near_b[kb]
-            d2 = 0.0
-            for k in range(3):
-                d = p_pos[pa, k] - p_pos[pb, k]
-                d2 += d * d
             lim = p_rad[pa] + p_rad[pb] + skin
-            if d2 < lim * lim:
+            if _dist2(p_pos, pa, p_pos, pb) < lim * lim:
                 if ns >= si.shape[0]:
                     return -1
                 _put_slot(si, ns, L.PP, pa, pb, i, j, -1, pr, group)

@@ -12,10 +12,13 @@ into the generated kernel, like the contact laws)::
 ``start:end`` the slots of the same body pair (the candidate's group, ``start <= s < end``) and
 ``p`` the strategy's parameters in declared order (float64 array).
 
-Contacts that separate leave the active set. Because a suppressed contact would otherwise carry
-no load once its acting neighbour separates, the kernel asks the strategy again for every
-touching suppressed contact of a group in which an acting contact separated (in slot order), so
-a suppressed contact takes over when it is no longer within the proximity of an acting one.
+The kernel chooses a group's acting contacts deepest first: when a contact starts or an acting
+one ends, or a suppressed contact is no longer covered by an acting one about as deep, every
+touching contact of the group is asked again in order of decreasing overlap, with ``acting``
+holding the deeper contacts chosen so far. It also asks with a one-slot range ``l:l+1``
+(``acting[l] == 1``) whether contact ``l`` alone would suppress ``s``: that decides coverage and
+which former acting contact hands its identity (id, history, ledger row) to a new one. So
+``acts`` must depend only on ``s`` and the acting contacts in ``start:end`` (docs/core.md).
 """
 
 from __future__ import annotations

@@ -26,6 +26,127 @@ from producedem.core.kernel_static import (_check_bodies, _chunk, _end_contact,
     update_walls, wall_displacement, watch_violated)
 
 
+# A suppressed contact may be this much deeper than the acting contact covering it before the
+# cluster is re-assigned: without the margin two members of nearly equal depth would hand the
+# acting role back and forth every step.
+REASSIGN_MARGIN = 0.05
+
+
+@numba.njit
+def _covers(l, k, red, cp, act, pp):
+    """Whether acting contact ``l`` alone would suppress contact ``k`` (the strategy asked with
+    the one-slot range ``l:l+1``)."""
+    keep = act[l]
+    act[l] = 1
+    free = _acts(red, k, cp, act, l, l + 1, pp)
+    act[l] = keep
+    return not free
+
+
+@numba.njit
+def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
+    """Whether some touching suppressed contact is no longer covered by an acting contact at
+    least about as deep (REASSIGN_MARGIN) that would suppress it: then the group's acting set
+    must be chosen again, or the bodies sink into each other through contacts without force."""
+    for q in range(nl):
+        k = idx[q]
+        if si[k, VALID] == 0 or si[k, LAW] == 1:
+            continue
+        dk = sf[k, DELTA]
+        covered = False
+        for q2 in range(nl):
+            l = idx[q2]
+            if act[l] == 1 and dk <= sf[l, DELTA] * (1.0 + REASSIGN_MARGIN) \
+                    and _covers(l, k, red, cp, act, pp):
+                covered = True
+                break
+        if not covered:
+            return True
+    return False
+
+
+@numba.njit
+def _swap_identity(g, l, si, sf):
+    """Swap contact identity and history between slots ``g`` and ``l`` (same body pair): id,
+    ledger rows, first-touch speed, creation time, law history and last step's tangential
+    force and damping power. Geometry and the per-slot dissipation sums stay with the slot."""
+    for col in (CID, NEW, ROW_A, ROW_B):
+        v = si[g, col]
+        si[g, col] = si[l, col]
+        si[l, col] = v
+    for col in (V_IMPACT, T_CREATED, TX, TY, TZ, E_T, P_N):
+        v = sf[g, col]
+        sf[g, col] = sf[l, col]
+        sf[l, col] = v
+    for col in range(HN0, HT0 + NHT):
+        v = sf[g, col]
+        sf[g, col] = sf[l, col]
+        sf[l, col] = v
+
+
+@numba.njit
+def _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1):
+    """Choose the group's acting contacts again, deepest first, and hand each new acting
+    contact the identity of the nearest former acting contact that would suppress it.
+
+    Greedy in order of decreasing overlap: a touching contact acts when the strategy lets it
+    act given the deeper contacts chosen so far, so every cluster of contacts within the
+    proximity radius acts through its deepest member (thesis 5.4's single point of contact per
+    bruise). A contact that gains the role takes over the id, history and ledger row of the
+    nearest contact that lost it or ended this step and whose proximity covers it: the cluster
+    stays one contact with one peak force as its deepest point moves."""
+    nt = 0
+    for q in range(nl):
+        s = idx[q]
+        if si[s, VALID] == 1:
+            # insertion into ``order`` by decreasing overlap, ties by slot (deterministic)
+            d = sf[s, DELTA]
+            j = nt
+            while j > 0 and sf[order[j - 1], DELTA] < d:
+                order[j] = order[j - 1]
+                j -= 1
+            order[j] = s
+            nt += 1
+            act[s] = 0
+    for j in range(nt):
+        s = order[j]
+        if _acts(red, s, cp, act, s0, s1, pp):
+            act[s] = 1
+    nlos = 0
+    for q in range(nl):
+        s = idx[q]
+        if si[s, LAW] == 1 and si[s, CID] >= 0 and (si[s, VALID] == 0 or act[s] == 0):
+            losers[nlos] = s
+            nlos += 1
+    for j in range(nt):
+        g = order[j]
+        if act[g] == 0 or si[g, LAW] == 1:
+            continue
+        best = -1
+        bd = np.inf
+        for m in range(nlos):
+            l = losers[m]
+            if l < 0 or not _covers(l, g, red, cp, act, pp):
+                continue
+            dx = cp[l, 0] - cp[g, 0]
+            dy = cp[l, 1] - cp[g, 1]
+            dz = cp[l, 2] - cp[g, 2]
+            d2 = dx * dx + dy * dy + dz * dz
+            if d2 < bd:
+                bd = d2
+                best = m
+        if best >= 0:
+            l = losers[best]
+            losers[best] = -1
+            _swap_identity(g, l, si, sf)
+            si[l, LAW] = 0
+        si[g, LAW] = 1
+    for j in range(nt):
+        s = order[j]
+        if act[s] == 0:
+            si[s, LAW] = 0
+
+
 @numba.njit(cache=True, parallel=True)
 def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                     live):
@@ -41,6 +162,8 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
     for c in numba.prange(NCHUNK):
         lo, hi = _chunk(c, ng)
         idx = np.empty(gmax, dtype=np.int64)  # the group's live slots, ascending
+        order = np.empty(gmax, dtype=np.int64)
+        losers = np.empty(gmax, dtype=np.int64)
         for g in range(lo, hi):
             s0 = gptr[g]
             s1 = gptr[g + 1]
@@ -57,7 +180,7 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                     if si[s, TOUCH] == 1 and si[s, FEAT] != 0:
                         if _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
                             si[s, VALID] = 0
-            removed = False
+            changed = False
             for q in range(nl):
                 s = idx[q]
                 if si[s, PREV] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
@@ -65,7 +188,7 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                 else:
                     act[s] = 0
                 if si[s, PREV] == 1 and si[s, VALID] == 0 and si[s, LAW] == 1:
-                    removed = True
+                    changed = True
             pr = si[s0, PAIR]
             red = pair_red[pr]
             pp = prd[pr]
@@ -93,18 +216,10 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                             break
                 if not inherited:
                     _start_contact(s, si, sf, t, step)
-                    if _acts(red, s, cp, act, s0, s1, pp):
-                        si[s, LAW] = 1
-                        act[s] = 1
-                    else:
-                        si[s, LAW] = 0
-            if removed:
-                for q in range(nl):
-                    s = idx[q]
-                    if si[s, VALID] == 1 and si[s, PREV] == 1 and si[s, LAW] == 0:
-                        if _acts(red, s, cp, act, s0, s1, pp):
-                            si[s, LAW] = 1
-                            act[s] = 1
+                    si[s, LAW] = 0
+                    changed = True
+            if changed or _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
+                _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1)
             for q in range(nl):
                 s = idx[q]
                 if si[s, PREV] == 1 and si[s, VALID] == 0:

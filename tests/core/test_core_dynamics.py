@@ -177,6 +177,54 @@ def test_proximity_and_single_reduction():
         assert out[mat][2] == pytest.approx(m * 9.81, rel=2e-3)
 
 
+def _tipping_dumbbell(mat, sim):
+    """Two 10 mm pebbles 5 mm apart (inside the 7.5 mm proximity radius), the body's centre
+    of mass over pebble B, tilted so that pebble A touches the floor first."""
+    r = 0.01
+    peb = np.array([[-0.0025, 0, 0, r], [0.0025, 0, 0, r]])
+    m = 2 * RHO * 4 / 3 * math.pi * r**3
+    # centre of mass over B: shift the pebbles so that B sits under the body origin
+    peb[:, 0] -= 0.0025
+    i0 = 0.4 * m * r * r
+    inertia = np.array([i0, i0 + m * 12.5e-6, i0 + m * 12.5e-6])
+    tilt = math.radians(-6.0)  # B higher than A by 5 mm * sin(6 deg) = 0.52 mm
+    q = (math.cos(tilt / 2), 0.0, math.sin(tilt / 2), 0.0)
+    sim.add_plane((0, 0, 0), (0, 0, 1))
+    sim.add_clump((0, 0, r + 1e-4 + 0.005 * math.sin(-tilt)), peb, m, inertia, 0.0126,
+                  material=mat, orientation=q)
+    return m
+
+
+@pytest.mark.parametrize("mat", ["prox", "single"])
+def test_reduction_hands_the_contact_to_the_deepest_member(mat):
+    """A body that touches down on pebble A and then tips onto pebble B (within the proximity
+    radius of A's contact, under the centre of mass) must rest on B with the static Hertz
+    overlap of its weight: B's contact, suppressed when it formed, takes over the acting role,
+    the id, the history and the ledger row of A's contact (one contact, one bruise). Before the
+    hand-over existed, B sank into the floor without force until the runaway-overlap stop."""
+    sim = std_pairs(Simulation(max_impact_speed=0.5))
+    m = _tipping_dumbbell(mat, sim)
+    first = {}
+
+    def cb(s):
+        c = s.contacts()
+        if c["acting"].any() and "id" not in first:
+            first["id"] = int(c["id"][c["acting"]][0])
+            first["pebble"] = int(c["pebble_a"][c["acting"]][0])
+
+    sim.run(duration=0.4, callback=cb, callback_every=1)
+    c = sim.contacts()
+    assert first["pebble"] == 0  # A touched first
+    assert c["pebble_a"][c["acting"]].tolist() == [1]
+    assert c["id"][c["acting"]].tolist() == [first["id"]]
+    # static Hertz overlap of the weight on B (R* = the body's volume-equivalent radius)
+    w = m * 9.81
+    d_static = (3 * w / (4 * E_AW * math.sqrt(0.0126))) ** (2 / 3)
+    assert c["overlap"][c["acting"]][0] == pytest.approx(d_static, rel=0.02)
+    assert c["overlap"].max() <= d_static * 1.02
+    assert c["force"][:, 2].sum() == pytest.approx(w, rel=2e-3)
+
+
 def _flat_mesh(n=4, size=0.4):
     v, f = [], []
     xs = np.linspace(-size / 2, size / 2, n + 1)

@@ -22,7 +22,7 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.kernel_static import (_check_bodies, _chunk, _end_contact,
-    _facet_rejected, _geometry, _start_contact, contacts_geometry, drift, gather_kick,
+    _facet_rejected, _start_contact, contacts_geometry, drift, gather_kick,
     update_walls, wall_displacement, watch_violated)
 
 
@@ -254,26 +254,18 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
     n = si.shape[0]
     for c in numba.prange(NCHUNK):
         lo, hi = _chunk(c, n)
-        worst = chunk_f[c, 0]
-        ws = chunk_i[c, 0]
         bad = -1
         need = 0
         for s in range(lo, hi):
+            if live[s] == 0:
+                continue  # was and is separated: its force columns are already zero
             if not grouped:
-                r = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
-                              f_verts, me_motion, m_state)
-                if r > worst:
-                    worst = r
-                    ws = s
+                # single spheres and planes: no groups pass, so contacts start and end here
                 if si[s, VALID] == 1 and si[s, PREV] == 0:
                     _start_contact(s, si, sf, t, step)
                     si[s, LAW] = 1
                 elif si[s, VALID] == 0 and si[s, PREV] == 1:
                     _end_contact(s, si)
-                if si[s, VALID] == 1 or si[s, PREV] == 1:
-                    live[s] = 1
-            if live[s] == 0:
-                continue  # was and is separated: its force columns are already zero
             live[s] = si[s, VALID]  # what PREV becomes: live at the next step
             if si[s, VALID] == 0 and si[s, PREV] == 0:
                 continue
@@ -415,8 +407,6 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                         if bb >= 0:
                             _update_row(si[s, ROW_B], fn, t, cpx, cpy, cpz, bb, b_pos, b_q, d,
                                         dmg_par, l_f)
-        chunk_f[c, 0] = worst
-        chunk_i[c, 0] = ws
         chunk_i[c, 1] = bad
         chunk_i[c, 2] = need
 
@@ -479,10 +469,12 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     chunk_i[:, 0] = -1
     grouped = (ctl_i[C_FLAGS] & FLAG_GROUPED) != 0
     damage = (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0
+    # The geometry pass rejects far candidates from the compact columns (half the cost of the
+    # force pass for 2000 settled spheres when it was done there from the wide slot rows).
+    contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
+                      me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
+                      f_plane, f_motion)
     if grouped:
-        contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
-                          me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
-                          f_plane, f_motion)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                         live)
     contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,

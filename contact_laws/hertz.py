@@ -13,7 +13,8 @@ from producedem.contact_laws.base import NormalLaw
 from producedem.core.parameters import Parameter
 
 PARAMETERS = (
-    Parameter("E_star", "Pa", None, 0.0, 1e13, "effective Young's modulus E*", low_open=True),
+    Parameter("E_star", "Pa", None, 0.0, 1e13, "effective Young's modulus E*", low_open=True,
+              combine="harmonic"),
 )
 
 

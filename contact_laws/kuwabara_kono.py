@@ -17,7 +17,8 @@ from producedem.contact_laws.hertz import hertz_contact_time
 from producedem.core.parameters import Parameter
 
 PARAMETERS = (
-    Parameter("E_star", "Pa", None, 0.0, 1e13, "effective Young's modulus E*", low_open=True),
+    Parameter("E_star", "Pa", None, 0.0, 1e13, "effective Young's modulus E*", low_open=True,
+              combine="harmonic"),
     Parameter("c_n", "s", 0.0, 0.0, 1.0, "damping coefficient of eq 3.3"),
     Parameter("velocity_dependent", "-", False, type=bool,
               description="use c_n(V_i) of eq 3.5 instead of the constant c_n"),

@@ -10,7 +10,8 @@ from producedem.contact_laws.base import NormalLaw
 from producedem.core.parameters import Parameter
 
 PARAMETERS = (
-    Parameter("kn", "N/m", None, 0.0, 1e15, "normal spring stiffness", low_open=True),
+    Parameter("kn", "N/m", None, 0.0, 1e15, "normal spring stiffness", low_open=True,
+              combine="harmonic"),  # two half-springs in series, like E*
     Parameter("cn", "N*s/m", 0.0, 0.0, 1e12, "normal dashpot coefficient"),
 )
 

@@ -19,7 +19,8 @@ from producedem.contact_laws.base import TangentialLaw
 from producedem.core.parameters import Parameter
 
 PARAMETERS = (
-    Parameter("G_star", "Pa", None, 0.0, 1e13, "effective shear modulus G*", low_open=True),
+    Parameter("G_star", "Pa", None, 0.0, 1e13, "effective shear modulus G*", low_open=True,
+              combine="harmonic"),
     Parameter("friction", "-", 0.5, 0.0, 10.0, "Coulomb (dynamic) friction coefficient mu"),
 )
 

@@ -13,6 +13,10 @@ from dataclasses import dataclass
 
 from producedem.core.errors import ParameterError
 
+#: Combination rules of per-body values in a body-body contact, by the code the kernel-side
+#: row builder (:mod:`producedem.core.pair_rows`) uses.
+COMBINE_RULES = {"arithmetic": 0, "harmonic": 1}
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -36,6 +40,13 @@ class Parameter:
         Value type; ``str`` parameters (plugin names, file paths) skip the range check.
     choices : tuple or None
         The allowed values, when only a few are (e.g. ``("clump", "sphere")``).
+    combine : {"arithmetic", "harmonic"}
+        How two bodies' own values combine in a body-body contact when bodies carry per-body
+        values (:meth:`producedem.core.simulation.Simulation.set_body_parameters`). Values are
+        *pair-equivalent* (the value a pair of two bodies like this one has), so both rules
+        return the common value for equal bodies: ``harmonic`` ``2 / (1/x_a + 1/x_b)`` for
+        moduli and stiffnesses (SPEC.md §1: ``1/E* = 1/(2 E_a) + 1/(2 E_b)``), ``arithmetic``
+        ``(x_a + x_b) / 2`` (the default) for damping constants, friction and the rest.
     """
 
     name: str
@@ -48,6 +59,12 @@ class Parameter:
     high_open: bool = False
     type: type = float
     choices: tuple | None = None
+    combine: str = "arithmetic"
+
+    def __post_init__(self):
+        if self.combine not in COMBINE_RULES:
+            raise ParameterError(f"parameter {self.name!r}: combine = {self.combine!r} is not "
+                                 "allowed; allowed: " + ", ".join(map(repr, COMBINE_RULES)))
 
     def allowed(self) -> str:
         """What is allowed, as text, e.g. ``0 < E_star <= inf [Pa]`` or ``one of 'a', 'b'``."""

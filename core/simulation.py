@@ -17,8 +17,15 @@ import numba
 import numpy as np
 
 from producedem.core import broadphase as bp
-from producedem.core import codegen
+from producedem.core import codegen, pair_rows
 from producedem.core import layout as L
+from producedem.core.body_parameters import (
+    BodyParameters,
+    as_dict,
+    body_indices,
+    checked_values,
+    combine_rules,
+)
 from producedem.core.errors import ParameterError, SimulationError
 from producedem.core.motion import FIXED, ROTATION, Motion, motion_state_py
 from producedem.core.parameters import resolve
@@ -176,6 +183,7 @@ class Simulation:
         self._planes: list[tuple[np.ndarray, np.ndarray, int, int]] = []
         self._meshes: list[_Mesh] = []
         self._pairs: dict[tuple[int, int], PairModel] = {}
+        self._body_params = BodyParameters()
         self._ready = False
         self.timings = {"compile": 0.0, "run": 0.0, "rebuild": 0.0, "steps": 0}
 
@@ -348,6 +356,92 @@ class Simulation:
         a, b = self.material(mat_a), self.material(mat_b)
         self._pairs[(min(a, b), max(a, b))] = PairModel(normal, pn, tangential, pt, reduction,
                                                         pr, damage)
+
+    def set_body_parameters(self, body, counterpart: str, normal_params: Mapping | None = None,
+                            tangential_params: Mapping | None = None) -> None:
+        """Own values of some contact parameters for ``body`` against material ``counterpart``.
+
+        Parameters
+        ----------
+        body : int or sequence of int
+            Index (or indices) of bodies already added (``add_sphere``/``add_clump`` return it).
+        counterpart : str
+            The material of the other side: a wall material, or a body material (also the
+            body's own for contacts with bodies of its own material). ``set_pair`` for the
+            body's material and ``counterpart`` must come first.
+        normal_params, tangential_params : mapping of name to a value or one value per body
+            Float parameters of that pair's normal / tangential law, in the law's units and
+            range (e.g. ``{"E_star": [2.1e6, 2.5e6]}`` [Pa]). Values are *pair-equivalent*:
+            what a contact between two bodies like this one would have. Parameters not given
+            keep the material pair's value. Calling again merges.
+
+        Against a wall of ``counterpart`` the body's values are used as given; a contact of
+        two bodies combines the two bodies' values (a body without own values contributing the
+        material pair's) by each parameter's ``Parameter.combine`` rule, harmonic for moduli,
+        arithmetic otherwise (``docs/core.md``). Costs one parameter row per body here and one
+        per near body pair at each neighbour-list rebuild: O(bodies), no per-contact work.
+        """
+        self._check_open()
+        bodies = body_indices(body, len(self._b.pos))
+        if counterpart not in self._materials:
+            raise ParameterError(f"counterpart = {counterpart!r} is not a material of this "
+                                 "simulation; allowed: " + ", ".join(map(repr, self._materials)))
+        if not normal_params and not tangential_params:
+            raise ParameterError("set_body_parameters needs normal_params and/or "
+                                 "tangential_params")
+        cm = self._materials[counterpart]
+        names = {v: k for k, v in self._materials.items()}
+        own = np.array([self._b.material[b] for b in bodies])
+        for mat in np.unique(own):
+            pm = self._pairs.get((min(mat, cm), max(mat, cm)))
+            if pm is None:
+                raise ParameterError(
+                    f"no contact model for materials {names[mat]!r} and {counterpart!r}: call "
+                    f"set_pair({names[mat]!r}, {counterpart!r}, ...) before set_body_parameters")
+            owner = f"set_body_parameters(counterpart={counterpart!r})"
+            normal = checked_values(pm.normal, normal_params, len(bodies), owner)
+            tangential = checked_values(pm.tangential, tangential_params, len(bodies), owner)
+            sel = own == mat
+            self._body_params.set(bodies[sel], cm, {k: v[sel] for k, v in normal.items()},
+                                  {k: v[sel] for k, v in tangential.items()})
+
+    def contact_parameters(self, body: int, other) -> dict[str, dict]:
+        """The parameters a contact of ``body`` with ``other`` uses: ``{"normal": {name:
+        value}, "tangential": {...}}`` in the laws' units. ``other`` is another body's index
+        or a wall material name. Shows the combination of per-body values (see
+        :meth:`set_body_parameters`) for any two bodies, near or not."""
+        self.prepare()
+        b = int(body_indices(body, self.nb)[0])
+        mb = int(self.b_material[b])
+        pn0, pt0 = self._static[0], self._static[1]
+        if isinstance(other, str):
+            if other not in self._materials:
+                raise ParameterError(f"other = {other!r} is not a material of this simulation;"
+                                     " allowed: " + ", ".join(map(repr, self._materials)))
+            mo = self._materials[other]
+            oa, ob = int(self.b_own[b, mo]), -1
+        else:
+            j = int(body_indices(other, self.nb)[0])
+            if j == b:
+                raise ParameterError(f"other = {other!r}: a body has no contact with itself")
+            mo = int(self.b_material[j])
+            oa, ob = int(self.b_own[b, mo]), int(self.b_own[j, mb])
+        k = int(self.pair_of[mb, mo])
+        if k < 0:
+            names = {v: n for n, v in self._materials.items()}
+            raise ParameterError(f"no contact model for materials {names[mb]!r} and "
+                                 f"{names[mo]!r}")
+        xa = oa if oa >= 0 else k
+        if isinstance(other, str) or (oa < 0 and ob < 0):
+            # a wall contact uses the body's own row as it is, two plain bodies the pair's
+            rn, rt = pn0[xa].copy(), pt0[xa].copy()
+        else:
+            xb = ob if ob >= 0 else k
+            rn, rt = np.empty(pn0.shape[1]), np.empty(pt0.shape[1])
+            pair_rows.combine_row(self.rule_n[k], pn0[xa], pn0[xb], rn)
+            pair_rows.combine_row(self.rule_t[k], pt0[xa], pt0[xb], rt)
+        pm = self._pair_list[k][1]
+        return {"normal": as_dict(pm.normal, rn), "tangential": as_dict(pm.tangential, rt)}
 
     # -- preparation ----------------------------------------------------------------------
     def _finalize(self) -> None:
@@ -591,6 +685,42 @@ class Simulation:
         self.dmg_par = np.zeros((nd, max(wd, 1)))
         for k, d in enumerate(self._dsets):
             self.dmg_par[k, :len(d.params)] = d.params
+        self._finalize_body_rows()
+
+    def _finalize_body_rows(self) -> None:
+        """Parts 2 and 3 of the pair table (:mod:`producedem.core.pair_rows`): each body's own
+        rows after the material pairs (fixed from now on), the combination rules, and the own
+        normal parameters per material pair for ``stable_dt``."""
+        names = {v: k for k, v in self._materials.items()}
+        self.b_own, rows = self._body_params.rows(self.b_material, self.pair_of,
+                                                  self._pair_list, self.pn, self.pt, names)
+        self.rule_n, self.rule_t = combine_rules(self._pair_list, self.pn.shape[1],
+                                                 self.pt.shape[1])
+        self._own_normal = {}
+        if rows:
+            ks = np.array([k for k, _, _ in rows], dtype=np.int64)
+            self.pn = np.vstack([self.pn, np.array([r for _, r, _ in rows])])
+            self.pt = np.vstack([self.pt, np.array([r for _, _, r in rows])])
+            self.prd = np.vstack([self.prd, self.prd[ks]])
+            self.pair_nlaw = np.concatenate([self.pair_nlaw, self.pair_nlaw[ks]])
+            self.pair_tlaw = np.concatenate([self.pair_tlaw, self.pair_tlaw[ks]])
+            self.pair_red = np.concatenate([self.pair_red, self.pair_red[ks]])
+            self.pair_dmg = np.concatenate([self.pair_dmg, self.pair_dmg[ks]])
+            for k, rn, _ in rows:
+                self._own_normal.setdefault(k, {})[tuple(rn)] = rn
+        self._static = (self.pn, self.pt, self.prd, self.pair_nlaw, self.pair_tlaw,
+                        self.pair_red, self.pair_dmg)
+
+    def _assign_rows(self) -> None:
+        """Point the slots at their parameter rows (combined rows for near body pairs with
+        own values, rebuilt with the lists); without per-body values every slot keeps its
+        material pair and nothing is copied."""
+        if not self._body_params:
+            return
+        (self.pn, self.pt, self.prd, self.pair_nlaw, self.pair_tlaw, self.pair_red,
+         self.pair_dmg) = pair_rows.assign_rows(
+            self.si, self.b_material, self.pl_mat, self.me_mat, self.pair_of, self.b_own,
+            self.rule_n, self.rule_t, *self._static)
 
     MIN_STEPS_PER_CONTACT = 50
 
@@ -608,7 +738,11 @@ class Simulation:
         # producedem.variability) has n (n - 1) / 2 pairs, and these are O(bodies) each.
         wall_mats = set(self.pl_mat.tolist()) | set(self.me_mat.tolist())
         wave = self._wave_radius()
-        for (a, c), pm in self._pair_list:
+        for k, ((a, c), pm) in enumerate(self._pair_list):
+            # Per-body values: every body's own row counts (a contact of two bodies combines
+            # two rows by a mean, which lies between them), so the stiffest one sets the step.
+            variants = [pm.normal_params] + [as_dict(pm.normal, rn) for rn in
+                                             self._own_normal.get(k, {}).values()]
             ba = self.b_material == a
             bc = self.b_material == c
             wall_a = a in wall_mats
@@ -624,7 +758,7 @@ class Simulation:
                 combos.append((self.b_req[bc].max(), self.b_mass[bc].min(), True))
             for reff, meff, wall in combos:
                 if pm.normal.contact_time is not None:
-                    tc = pm.normal.contact_time(reff, meff, pm.normal_params, v)
+                    tc = min(pm.normal.contact_time(reff, meff, p, v) for p in variants)
                     d = tc / steps
                     if d < best:
                         best = d
@@ -632,7 +766,8 @@ class Simulation:
                                f"{tc:.3g} s at {v:g} m/s")
                 if "E_star" in pm.normal_params:
                     nu = 0.3
-                    g = shear_modulus_from_e_star(float(pm.normal_params["E_star"]), nu, wall)
+                    e_max = max(float(p["E_star"]) for p in variants)
+                    g = shear_modulus_from_e_star(e_max, nu, wall)
                     for _mat, mask in ((a, ba), (c, bc)):
                         if not mask.any():
                             continue
@@ -696,6 +831,7 @@ class Simulation:
             self.ctl_f[L.C_DISS_SLIP] += dsl
             self.ctl_i[L.C_LOST] += lost
         self.si, self.sf, self.gptr = si, sf, gptr
+        self._assign_rows()
         self.bs_ptr, self.bs_idx, self.bs_sign = bp.body_slot_csr(si, self.nb)
         self.act = np.zeros(len(si), dtype=np.int64)
         self._compact_slots()
@@ -996,6 +1132,9 @@ class Simulation:
             if k in state:
                 setattr(self, k, np.array(state[k]).copy())
         self.dt = float(state["dt"])
+        # the combined rows are not in the checkpoint: rebuilt from the restored slots, in the
+        # same slot order, so every PAIR points at the same values as before
+        self._assign_rows()
         self._compact_slots()
         if any(k not in state for k in watch):
             # a checkpoint of producedem before the rebuild watch: rebuild the lists now

@@ -1,19 +1,19 @@
 """Per-step cost of drawn per-fruit parameters against mean parameters (issue 10).
 
 A clump scene (apple clumps falling into a closed box of six planes and settling) is built
-three times from the same seed: with the produce's mean parameters (one ``produce:apple``
-material), with one material per fruit but every factor 1 (``identical``: the mean run's
-physics, so only the per-fruit lookup differs) and with ``parameters = "drawn"`` (one material
-per fruit, ``n (n - 1) / 2`` fruit-fruit pairs and ``n`` fruit-wall pairs). Each settles, then
-the three are timed in interleaved blocks of steps (the machine is shared: drift then hits all
-three alike); the script prints the set-up times (``set_pair`` calls, ``prepare`` =
-``_finalize_pairs`` + ``stable_dt`` + kernel load + lists) and the minimum and median per-step
-cost:
+three times from the same seed: with the produce's mean parameters, with per-body values but
+every factor 1 (``identical``: the mean run's physics, so only the per-body rows differ) and
+with ``parameters = "drawn"`` (per-body values from the produce's declared spread; the core
+writes one parameter row per near fruit pair at each rebuild). Each settles, then the three are
+timed in interleaved blocks of steps (the machine is shared: drift then hits all three alike);
+the script prints the set-up times (``prepare`` = ``_finalize_pairs`` + ``stable_dt`` + kernel
+load + lists), the parameter rows and the minimum and median per-step cost:
 
-    /work/venv/bin/python benchmarks/variability_cost.py --fruit 50 --pebbles 40 --steps 500 \
-        --rounds 10
+    NUMBA_NUM_THREADS=1 /work/venv/bin/python benchmarks/variability_cost.py --fruit 50 \
+        --pebbles 40 --steps 500 --rounds 12
 
-The same builder makes the small scenes of ``tests/variability``.
+``benchmarks/variability_settling.py`` does the same for the 2000-sphere settling box. The same
+builder makes the small scenes of ``tests/variability``.
 """
 
 from __future__ import annotations
@@ -35,17 +35,10 @@ from producedem.scenarios.scene import (
 )
 
 
-def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
-              representation: str = "clump", dt: float | None = None,
-              identical: bool = False, threads: int | None = None):
-    """A Simulation with ``n_fruit`` apples on a lattice in a closed box, and its draws.
-
-    Returns ``(sim, fruits, draws)``; ``draws`` is None for mean parameters. ``identical``
-    (with ``drawn``) keeps one material per fruit and per pair but sets every factor to 1: the
-    same physics as the mean run, so only the cost of the per-fruit lookup differs.
-    """
+def box_layout(n_fruit: int, max_pebbles: int, seed: int, representation: str = "clump"):
+    """Apples on a lattice in a closed box: ``(produce, templates, positions [m], quaternions,
+    lo, hi)`` with ``lo``, ``hi`` the box's inner corners [m]."""
     from producedem.registry import get_registry
-    from producedem.variability import configure_fruit_pairs, draw_fruit_parameters
 
     produce = get_registry().get("produce", "apple")
     d = diameters(produce, n_fruit, seed)
@@ -59,25 +52,42 @@ def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
                            idx // (per_row * per_row)]) * spacing
     lo = -0.5 * spacing * np.ones(3)
     hi = lo + spacing * np.array([per_row, per_row, math.ceil(n_fruit / per_row ** 2) + 1])
+    q = random_quaternions(np.random.default_rng(seed), n_fruit)
+    return produce, templates, pos, q, lo, hi
+
+
+def box_walls(sim, lo, hi, material: str = "wall:default") -> None:
+    """The six planes of the box with inner corners ``lo``, ``hi`` [m]."""
+    for k in range(3):
+        e = np.zeros(3)
+        e[k] = 1.0
+        sim.add_plane(lo, e, material=material)
+        sim.add_plane(hi, -e, material=material)
+
+
+def box_scene(n_fruit: int, max_pebbles: int, seed: int, drawn: bool,
+              representation: str = "clump", dt: float | None = None,
+              identical: bool = False, threads: int | None = None):
+    """A Simulation with ``n_fruit`` apples on a lattice in a closed box, and its draws.
+
+    Returns ``(sim, fruits, draws)``; ``draws`` is None for mean parameters. ``identical``
+    (with ``drawn``) sets per-body values with every factor 1: the same physics as the mean
+    run, so only the cost of the per-body rows differs.
+    """
+    from producedem.variability import apply_fruit_parameters, draw_fruit_parameters
+
+    produce, templates, pos, q, lo, hi = box_layout(n_fruit, max_pebbles, seed, representation)
     sim = Simulation(dt=dt, max_impact_speed=1.0, threads=threads)
-    rng = np.random.default_rng(seed)
-    q = random_quaternions(rng, n_fruit)
+    configure_pairs(sim, produce, walls=(None,), reduction="proximity")
+    fruits = add_fruits(sim, produce, templates, pos, q)
     draws = None
     if drawn:
         draws = draw_fruit_parameters(produce, n_fruit, seed)
         if identical:
             draws = dataclasses.replace(
                 draws, factors={k: np.ones_like(v) for k, v in draws.factors.items()})
-        configure_fruit_pairs(sim, produce, draws, walls=(None,), reduction="proximity")
-        fruits = add_fruits(sim, produce, templates, pos, q, materials=draws.materials)
-    else:
-        configure_pairs(sim, produce, walls=(None,), reduction="proximity")
-        fruits = add_fruits(sim, produce, templates, pos, q)
-    for k in range(3):
-        e = np.zeros(3)
-        e[k] = 1.0
-        sim.add_plane(lo, e, material="wall:default")
-        sim.add_plane(hi, -e, material="wall:default")
+        apply_fruit_parameters(sim, produce, draws, [f.body for f in fruits], walls=(None,))
+    box_walls(sim, lo, hi)
     return sim, fruits, draws
 
 
@@ -121,7 +131,8 @@ def main(argv=None) -> None:
         sim, t = prepared(a.fruit, a.pebbles, a.seed, mode, a.dt, a.settle, a.threads)
         c = sim.contacts()
         sims[mode] = sim
-        print(f"{mode:9s}: {len(sim._pairs):5d} pairs, build {t['build_s']:.2f} s, prepare "
+        print(f"{mode:9s}: {len(sim._pairs):3d} material pairs, {sim.pn.shape[0]:5d} parameter "
+              f"rows, build {t['build_s']:.2f} s, prepare "
               f"{t['prepare_s']:.2f} s, settle {t['settle_s']:.1f} s, {len(c['id'])} contacts "
               f"({int(c['acting'].sum())} acting)", flush=True)
     # Interleaved short blocks: the machine is shared, so drift hits every mode alike.

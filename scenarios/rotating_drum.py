@@ -123,8 +123,8 @@ def build(params: dict, poses, filling: bool) -> timed.Scene:
                                 reduction=reduction,
                                 proximity_radius=params["proximity_radius"] or None,
                                 registry=reg)
-    fruits = add_fruits(sim, produce, templates, positions, orientations, poses,
-                        materials=var.materials)
+    fruits = add_fruits(sim, produce, templates, positions, orientations, poses)
+    var.apply(sim, fruits)
     used = var.used + [("overlap", overlap.name), ("scenario", NAME)]
     return timed.Scene(sim=sim, fruits=fruits, walls=[drum], used=used, overlap=overlap,
                        duration=duration_for(params),

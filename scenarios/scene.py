@@ -287,9 +287,9 @@ def add_fruits(sim, produce: ProduceType, templates: Sequence[BodyTemplate], pos
     """Add one free body per template at ``positions`` [m] / ``orientations`` (or at the
     settled ``poses`` of a filling run); returns the results' Fruit records.
 
-    ``materials`` (one name per template) gives each fruit its own material, as
-    ``producedem.variability.FruitParameters.materials`` does for drawn parameters; default
-    the produce's one material.
+    ``materials`` (one name per template) gives each fruit its own material; default the
+    produce's one material (drawn per-fruit parameters keep it and set per-body values,
+    ``producedem.variability.Variability.apply``).
     """
     from producedem.results.recorder import Fruit
 

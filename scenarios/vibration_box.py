@@ -167,7 +167,8 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                                 reduction=params["reduction"],
                                 proximity_radius=params["proximity_radius"] or None,
                                 registry=reg)
-    fruits = add_fruits(sim, produce, templates, pos, quat, poses, materials=var.materials)
+    fruits = add_fruits(sim, produce, templates, pos, quat, poses)
+    var.apply(sim, fruits)
     used = var.used + [("overlap", overlap.name), ("scenario", NAME)]
     return Scene(sim, fruits, walls=[box], used=used, overlap=overlap,
                  duration=float(params["duration"]), wall_motions=[motion],

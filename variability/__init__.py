@@ -1,8 +1,8 @@
 """Biological variability (issue 10): per-fruit parameters, random damage split, repeats.
 
 - :mod:`~producedem.variability.draws`: each fruit's contact parameters drawn from the
-  produce's declared spread (``ProduceType.variability``), one material per fruit and the
-  combined fruit-fruit pairs (:func:`draw_fruit_parameters`, :func:`configure_fruit_pairs`);
+  produce's declared spread (``ProduceType.variability``), set as per-body values
+  (:func:`draw_fruit_parameters`, :func:`apply_fruit_parameters`);
 - :mod:`~producedem.variability.split`: the ``equal`` or ``random`` share of a produce-produce
   bruise per fruit, applied to the ledger before the overlap step;
 - :mod:`~producedem.variability.statistics`: per-fruit and per-run statistics with bootstrap
@@ -17,10 +17,8 @@ See ``docs/variability.md``.
 
 from producedem.variability.draws import (
     FruitParameters,
-    combine_factors,
-    configure_fruit_pairs,
+    apply_fruit_parameters,
     draw_fruit_parameters,
-    fruit_material,
 )
 from producedem.variability.repeats import repeat
 from producedem.variability.split import ledger_split, split_rows
@@ -33,7 +31,6 @@ from producedem.variability.statistics import (
 )
 from producedem.variability.wiring import Variability, configure_variability
 
-__all__ = ["DISCARD_AREA", "FruitParameters", "Variability", "bootstrap_ci", "combine_factors",
-           "configure_fruit_pairs", "configure_variability", "discard_fraction",
-           "draw_fruit_parameters", "fruit_material", "ledger_split", "repeat", "split_rows",
-           "summary", "variability_statistics"]
+__all__ = ["DISCARD_AREA", "FruitParameters", "Variability", "apply_fruit_parameters",
+           "bootstrap_ci", "configure_variability", "discard_fraction", "draw_fruit_parameters",
+           "ledger_split", "repeat", "split_rows", "summary", "variability_statistics"]

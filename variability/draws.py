@@ -1,21 +1,23 @@
-"""Per-fruit contact parameters drawn from the produce's declared spread, and the pairs they make.
+"""Per-fruit contact parameters drawn from the produce's declared spread, set as per-body values.
 
-Every fruit ``k`` of a run with ``parameters = "drawn"`` gets its own material
-``produce:<name>#k`` and, for every parameter its produce type declares in
-:attr:`~producedem.materials.ProduceType.variability`, a *factor* ``f_k = x_k / mean(x)`` where
-``x_k`` is drawn from the declared distribution (so factors average 1). The Simulation gets one
-material pair per fruit-wall and per fruit-fruit combination, with the produce type's (possibly
-overridden or scaled) parameters multiplied by (docs/variability.md):
+Every fruit ``k`` of a run with ``parameters = "drawn"`` gets, for every parameter its produce
+type declares in :attr:`~producedem.materials.ProduceType.variability`, a *factor*
+``f_k = x_k / mean(x)`` where ``x_k`` is drawn from the declared distribution (so factors
+average 1). All fruit keep the produce's one material and its material pairs; each fruit's
+body gets its own values (:meth:`Simulation.set_body_parameters`), the produce type's (possibly
+overridden or scaled) parameters times its factors (docs/variability.md):
 
-- fruit-wall, fruit-impactor: the fruit's own factor of that kind;
-- fruit-fruit: the two fruits' factors combined by the effective-property rules of SPEC.md §1:
-  moduli ``E*``, ``G*`` harmonically, ``1/E*_ab = 1/(2 E_a) + 1/(2 E_b)`` (the pair value of two
-  identical fruit is the fruit's own value), damping constants ``c_n`` and friction
-  arithmetically, ``c_ab = (c_a + c_b)/2``.
+- against a wall or the impactor: the fruit's own factor of that kind, used as it is;
+- against another fruit: the fruit's ``produce.*`` value is the value of a pair of two fruit
+  like this one, and the core combines two fruits' values by each law parameter's declared
+  rule (``Parameter.combine``), the effective-property rules of SPEC.md §1: moduli ``E*``,
+  ``G*`` harmonically, ``1/E*_ab = 1/(2 E_a) + 1/(2 E_b)``, damping constants ``c_n``, eq 3.5's
+  coefficients and friction arithmetically, ``c_ab = (c_a + c_b)/2``.
 
 A factor on ``c_n`` also scales eq 3.5's slope, intercept and cap (the same parameter group as
 ``scale.c_n`` of the scenarios), so a velocity-dependent apple-apple damping keeps its shape.
-The kernel already looks parameters up per material pair, so there is no per-contact cost.
+The core writes one parameter row per near fruit pair at each neighbour-list rebuild: O(fruit)
+memory and no per-contact cost.
 """
 
 from __future__ import annotations
@@ -29,15 +31,11 @@ import numpy as np
 from producedem.core.errors import ParameterError
 from producedem.materials import PairContact, ProduceType
 from producedem.materials.distributions import Distribution, Proportional
-from producedem.materials.resolve import KINDS, pair_contact, with_overrides
+from producedem.materials.resolve import KINDS, pair_contact
 
 #: Stream tag of the per-fruit draws in the run's seed sequence (sizes, shapes and positions use
 #: the seed directly, so drawn and mean runs of one seed have the same fruit in the same places).
 DRAW_STREAM = 0x5EED_F00D
-
-#: How two fruits' factors of a parameter combine in a fruit-fruit contact (SPEC.md §1).
-HARMONIC = ("E_star", "G_star")
-ARITHMETIC = ("c_n", "friction")
 
 #: Law parameters moved by a factor on the named parameter (as ``scale.*`` of the scenarios:
 #: eq 3.5's coefficients move with ``c_n``).
@@ -46,11 +44,6 @@ GROUPS = {"E_star": ("E_star",), "G_star": ("G_star",),
 
 #: Units of the per-fruit values written to the results (results/layout.py ``DRAWN``).
 UNITS = {"E_star": "Pa", "G_star": "Pa", "c_n": "s", "friction": "1"}
-
-
-def fruit_material(produce: ProduceType, k: int) -> str:
-    """Material name of fruit ``k`` in a drawn run."""
-    return f"produce:{produce.name}#{int(k)}"
 
 
 def _split_key(key: str) -> tuple[str, str]:
@@ -89,8 +82,8 @@ class FruitParameters:
     ----------
     produce : ProduceType
         The produce type the means come from (overrides and scalings applied).
-    materials : tuple of str
-        Material name per fruit (pass to ``add_fruits(..., materials=...)``).
+    n : int
+        Number of fruit.
     factors : dict of str to ndarray
         ``"wall.E_star"`` -> (n,) factor per fruit on the produce type's value [-].
     values : dict of str to ndarray
@@ -103,14 +96,10 @@ class FruitParameters:
     """
 
     produce: ProduceType
-    materials: tuple[str, ...]
+    n: int
     factors: dict
     values: dict
     seed: int
-
-    @property
-    def n(self) -> int:
-        return len(self.materials)
 
     def result_variables(self) -> dict[str, np.ndarray]:
         """Per-fruit values by results variable name (``drawn_wall_E_star``, ...)."""
@@ -170,59 +159,44 @@ def draw_fruit_parameters(produce: ProduceType, n: int, seed: int) -> FruitParam
         # 3.1's 3.50e-3 s for apples), so recorded values average to it as the others do.
         nominal = dist.mean if math.isfinite(dist.mean) else dist.reference
         values[key] = f * (base if base is not None else nominal)
-    materials = tuple(fruit_material(produce, k) for k in range(int(n)))
-    return FruitParameters(produce, materials, factors, values, int(seed))
+    return FruitParameters(produce, int(n), factors, values, int(seed))
 
 
-def _harmonic(a, b):
-    return 2.0 / (1.0 / a + 1.0 / b)
+def scaled_values(contact: PairContact, factors: Mapping[str, np.ndarray]
+                  ) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """Per-fruit values of ``contact``'s law parameters: each parameter of ``GROUPS[name]``
+    the contact gives (booleans never) times ``factors[name]`` (one factor per fruit).
 
-
-def combine_factors(name: str, fa: float, fb: float) -> float:
-    """The pair factor of two fruit with factors ``fa``, ``fb`` on parameter ``name``.
-
-    Moduli combine harmonically (SPEC.md §1: ``E* = ((1-nu^2)/E1 + (1-nu^2)/E2)^-1``; with the
-    per-fruit value ``E_k = E_k,apparent / (2 (1 - nu^2))`` that is ``1/E*_ab = 1/(2 E_a) +
-    1/(2 E_b)``, likewise ``G*`` with ``(2 - nu)``); damping constants and friction
-    arithmetically (a damping time of the pair, docs/variability.md).
+    Returns ``(normal_params, tangential_params)``, name -> (n,) values in the law's units,
+    for :meth:`~producedem.core.simulation.Simulation.set_body_parameters`.
     """
-    if name in HARMONIC:
-        return float(_harmonic(fa, fb))
-    if name in ARITHMETIC:
-        return 0.5 * (float(fa) + float(fb))
-    raise ParameterError(f"no combination rule for {name!r}; rules exist for: "
-                         + ", ".join(HARMONIC + ARITHMETIC))
-
-
-def scaled_contact(contact: PairContact, factors: Mapping[str, float]) -> PairContact:
-    """``contact`` with each law parameter of ``GROUPS[name]`` multiplied by ``factors[name]``
-    (parameters the laws do not have are left out; booleans are never scaled)."""
     normal, tangential = {}, {}
     for name, f in factors.items():
         for p in GROUPS[name]:
             for src, dst in ((contact.normal_params, normal),
                              (contact.tangential_params, tangential)):
                 if p in src and not isinstance(src[p], bool):
-                    dst[p] = float(src[p]) * float(f)
-    return with_overrides(contact, normal, tangential)
+                    dst[p] = float(src[p]) * np.asarray(f, dtype=float)
+    return normal, tangential
 
 
-def _kind_factors(draws: FruitParameters, kind: str, k: int) -> dict[str, float]:
-    return {key.partition(".")[2]: float(f[k]) for key, f in draws.factors.items()
+def _kind_factors(draws: FruitParameters, kind: str) -> dict[str, np.ndarray]:
+    return {key.partition(".")[2]: f for key, f in draws.factors.items()
             if key.partition(".")[0] == kind}
 
 
-def configure_fruit_pairs(sim, produce: ProduceType, draws: FruitParameters,
-                          walls: Sequence[str | None] = (None,), impactor: bool = False,
-                          reduction: str = "proximity", proximity_radius: float | None = None,
-                          registry=None) -> list[tuple[str, str]]:
-    """:func:`producedem.scenarios.scene.configure_pairs` for fruit with drawn parameters.
+def apply_fruit_parameters(sim, produce: ProduceType, draws: FruitParameters,
+                           bodies: Sequence[int], walls: Sequence[str | None] = (None,),
+                           impactor: bool = False, registry=None) -> None:
+    """Give fruit ``k`` (body ``bodies[k]``) its drawn values on ``sim``.
 
-    Sets one material pair per fruit pair (``n (n - 1) / 2``), per fruit and wall material and,
-    with ``impactor``, per fruit and the impactor. The fruit must be added with
-    ``add_fruits(..., materials=draws.materials)``. Returns the plugins used.
+    The material pairs must be set (``configure_pairs`` with the same ``walls`` and
+    ``impactor``) and the fruit added with the produce's material. Sets the fruit's own values
+    against the produce's material (fruit-fruit, combined by the core), against each wall
+    material and, with ``impactor``, against the impactor; kinds without declared spread are
+    left at the material pair's values.
     """
-    from producedem.scenarios.scene import IMPACTOR_MATERIAL, _set, wall_material
+    from producedem.scenarios.scene import IMPACTOR_MATERIAL, produce_material, wall_material
 
     if registry is None:
         from producedem.registry import get_registry
@@ -231,29 +205,17 @@ def configure_fruit_pairs(sim, produce: ProduceType, draws: FruitParameters,
     if draws.produce.name != produce.name:
         raise ParameterError(f"draws were made for produce {draws.produce.name!r}, not "
                              f"{produce.name!r}")
-    red_params = {}
-    if reduction == "proximity":
-        red_params = {"radius": produce.proximity_radius if proximity_radius is None
-                      else float(proximity_radius)}
-    used = [("produce", produce.name)]
-    mats = draws.materials
-    pp = pair_contact(produce, "produce")
-    for a in range(draws.n):
-        fa = _kind_factors(draws, "produce", a)
-        for b in range(a + 1, draws.n):
-            fb = _kind_factors(draws, "produce", b)
-            pair = {name: combine_factors(name, fa[name], fb[name]) for name in fa}
-            used += _set(sim, mats[a], mats[b], scaled_contact(pp, pair), reduction, red_params)
-    others = []
+    bodies = list(bodies)
+    if len(bodies) != draws.n:
+        raise ParameterError(f"bodies: {len(bodies)} bodies for the draws of {draws.n} fruit")
+    targets = [(produce_material(produce), "produce", pair_contact(produce, "produce"))]
     for name in dict.fromkeys(walls):
         material = registry.get("material", name) if name else None
-        if name:
-            used.append(("material", name))
-        others.append((wall_material(name), "wall", pair_contact(produce, "wall", material)))
+        targets.append((wall_material(name), "wall", pair_contact(produce, "wall", material)))
     if impactor:
-        others.append((IMPACTOR_MATERIAL, "impactor", pair_contact(produce, "impactor")))
-    for a in range(draws.n):
-        for mat, kind, contact in others:
-            used += _set(sim, mats[a], mat, scaled_contact(contact, _kind_factors(draws, kind, a)),
-                         reduction, red_params)
-    return sorted(set(used))
+        targets.append((IMPACTOR_MATERIAL, "impactor", pair_contact(produce, "impactor")))
+    for counterpart, kind, contact in targets:
+        normal, tangential = scaled_values(contact, _kind_factors(draws, kind))
+        if (normal or tangential) and bodies:
+            sim.set_body_parameters(bodies, counterpart, normal_params=normal,
+                                    tangential_params=tangential)

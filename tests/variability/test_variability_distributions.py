@@ -129,7 +129,7 @@ def test_fruit_draws_are_seeded_per_fruit_and_average_to_the_mean():
     assert big.values["wall.E_star"].std() == pytest.approx(
         ref.std() * 2.87e6 / ref.mean(), rel=0.05)
     assert big.values["wall.E_star"].min() >= 0.2 * 2.87e6 * 2.87e6 / ref.mean() * (1 - 1e-12)
-    assert big.materials[7] == "produce:apple#7"
+    assert big.n == 4000 and all(len(v) == 4000 for v in big.values.values())
     assert set(big.result_variables()) >= {"drawn_wall_E_star", "drawn_produce_c_n"}
 
 

@@ -1,23 +1,20 @@
-"""Per-fruit materials: the Simulation's pair table holds the combined parameters (hand
-computation), the kernel runs them, and the results file stores the drawn values with units."""
+"""Drawn per-fruit parameters as per-body values: the contacts get the combined values (hand
+computation from the drawn values), a drawn run is the same as one built with one material per
+fruit (the earlier design), draws repeat with the seed, and the results file stores the drawn
+values with units."""
 
 import numpy as np
 import pytest
 
-from producedem.contact_laws import kuwabara_kono, mindlin
+from producedem.core import layout as L
 from producedem.produce_plugins.apple import produce as apple
-from producedem.variability import combine_factors
 
 N_FRUIT = 4
+NU = 0.35  # any Poisson's ratio: SPEC.md §1's rule does not depend on it
 
 
-def _index(params, name):
-    return [p.name for p in params].index(name)
-
-
-E, C, SLOPE, INTERCEPT, CMAX = (_index(kuwabara_kono.PARAMETERS, n) for n in
-                                ("E_star", "c_n", "slope", "intercept", "c_n_max"))
-G, MU = (_index(mindlin.LAW.parameters, n) for n in ("G_star", "friction"))
+def _harmonic(a, b):
+    return 1.0 / (0.5 / a + 0.5 / b)
 
 
 @pytest.fixture(scope="module")
@@ -30,54 +27,118 @@ def scene():
     return sim, fruits, draws
 
 
-def _row(sim, a, b):
-    return sim.pair_of[sim.material(a), sim.material(b)]
-
-
-def test_equal_fruit_give_the_mean_back():
-    # 1/E_ab = 1/(2 E_a) + 1/(2 E_b) with E_a = E_b = E gives E
-    assert combine_factors("E_star", 1.0, 1.0) == 1.0
-    assert combine_factors("G_star", 0.7, 0.7) == pytest.approx(0.7)
-    assert combine_factors("c_n", 0.5, 1.5) == 1.0
-    # SPEC.md §1 with per-fruit apparent moduli E'_k = 2 (1 - nu^2) E_k
-    nu, ea, eb = 0.35, 2.0e6, 3.0e6
-    spec = 1 / ((1 - nu ** 2) / (2 * (1 - nu ** 2) * ea) + (1 - nu ** 2) / (2 * (1 - nu ** 2) * eb))
-    assert 2.18e6 * combine_factors("E_star", ea / 2.18e6, eb / 2.18e6) == pytest.approx(spec)
-
-
-def test_fruit_fruit_pairs_hold_the_combined_values(scene):
-    sim, _, draws = scene
+def test_fruit_fruit_contacts_use_the_combined_values(scene):
+    sim, fruits, draws = scene
     e = draws.values["produce.E_star"]
     g = draws.values["produce.G_star"]
-    c = draws.values["produce.c_n"]  # fruit's c_n [s]: eq 3.5 scaled by c / 3.50e-3 s
-    mean_c = apple.PAIR_C_N_MEAN
-    checked = 0
+    fc = draws.factors["produce.c_n"]  # eq 3.5 scaled by the fruit's c_n factor
     for a in range(N_FRUIT):
         for b in range(a + 1, N_FRUIT):
-            k = _row(sim, draws.materials[a], draws.materials[b])
-            assert sim.pn[k, E] == pytest.approx(1 / (1 / (2 * e[a]) + 1 / (2 * e[b])), rel=1e-12)
-            assert sim.pt[k, G] == pytest.approx(1 / (1 / (2 * g[a]) + 1 / (2 * g[b])), rel=1e-12)
-            f = 0.5 * (c[a] + c[b]) / mean_c
-            assert sim.pn[k, SLOPE] == pytest.approx(apple.EQ35_SLOPE * f, rel=1e-9)
-            assert sim.pn[k, INTERCEPT] == pytest.approx(apple.EQ35_INTERCEPT * f, rel=1e-9)
-            assert sim.pn[k, CMAX] == pytest.approx(apple.EQ35_C_MAX * f, rel=1e-9)
-            assert sim.pt[k, MU] == apple.PAIR_FRICTION  # no declared spread
-            checked += 1
-    assert checked == N_FRUIT * (N_FRUIT - 1) // 2
-    assert len({sim.pn[_row(sim, draws.materials[0], m), E] for m in draws.materials[1:]}) > 1
+            p = sim.contact_parameters(fruits[a].body, fruits[b].body)
+            # SPEC.md §1 with per-fruit apparent moduli E'_k = 2 (1 - nu^2) E_k
+            spec = 1 / ((1 - NU ** 2) / (2 * (1 - NU ** 2) * e[a])
+                        + (1 - NU ** 2) / (2 * (1 - NU ** 2) * e[b]))
+            assert p["normal"]["E_star"] == pytest.approx(spec, rel=1e-13)
+            assert p["tangential"]["G_star"] == pytest.approx(_harmonic(g[a], g[b]), rel=1e-13)
+            f = 0.5 * (fc[a] + fc[b])
+            assert p["normal"]["slope"] == pytest.approx(apple.EQ35_SLOPE * f, rel=1e-12)
+            assert p["normal"]["intercept"] == pytest.approx(apple.EQ35_INTERCEPT * f, rel=1e-12)
+            assert p["normal"]["c_n_max"] == pytest.approx(apple.EQ35_C_MAX * f, rel=1e-12)
+            assert p["normal"]["velocity_dependent"] is True
+            assert p["tangential"]["friction"] == apple.PAIR_FRICTION  # no declared spread
+    # equal fruit give the mean model's pair value back; unequal ones differ
+    assert _harmonic(2.18e6, 2.18e6) == pytest.approx(2.18e6, rel=1e-15)
+    assert len({sim.contact_parameters(0, b)["normal"]["E_star"] for b in (1, 2, 3)}) == 3
 
 
-def test_fruit_wall_pairs_hold_the_fruits_own_values(scene):
-    sim, _, draws = scene
-    for a in range(N_FRUIT):
-        k = _row(sim, draws.materials[a], "wall:default")
-        assert sim.pn[k, E] == pytest.approx(draws.values["wall.E_star"][a], rel=1e-12)
-        assert sim.pn[k, C] == pytest.approx(draws.values["wall.c_n"][a], rel=1e-12)
-        assert sim.pt[k, G] == pytest.approx(draws.values["wall.G_star"][a], rel=1e-12)
-        assert sim.pt[k, MU] == apple.WALL_FRICTION
-    # every fruit's body carries its own material
-    assert [sim.b_material[f] for f in range(N_FRUIT)] == [sim.material(m)
-                                                          for m in draws.materials]
+def test_fruit_wall_contacts_use_the_fruits_own_values(scene):
+    sim, fruits, draws = scene
+    for a, fruit in enumerate(fruits):
+        p = sim.contact_parameters(fruit.body, "wall:default")
+        assert p["normal"]["E_star"] == pytest.approx(draws.values["wall.E_star"][a], rel=1e-15)
+        assert p["normal"]["c_n"] == pytest.approx(draws.values["wall.c_n"][a], rel=1e-15)
+        assert p["tangential"]["G_star"] == pytest.approx(draws.values["wall.G_star"][a],
+                                                          rel=1e-15)
+        assert p["tangential"]["friction"] == apple.WALL_FRICTION
+    # one material for every fruit, and the kernel's wall slots read those rows
+    assert len({int(sim.b_material[f.body]) for f in fruits}) == 1
+    si = sim.si
+    for s in np.nonzero(si[:, L.KIND] == L.PLANE)[0]:
+        a = int(si[s, L.BODY_A])
+        assert sim.pn[si[s, L.PAIR], 0] == pytest.approx(draws.values["wall.E_star"][a],
+                                                         rel=1e-15)
+
+
+def _per_fruit_materials(n, seed, draws):
+    """The same box built the earlier way: one material per fruit, one material pair per fruit
+    pair with the combined values computed here by hand, and per fruit and the wall."""
+    from variability_cost import box_layout, box_walls
+
+    from producedem.core.simulation import Simulation
+
+    produce, templates, pos, q, lo, hi = box_layout(n, 1, seed, "sphere")
+    sim = Simulation(dt=2e-5, max_impact_speed=1.0)
+    pp, pw = produce.contacts["produce"], produce.contacts["wall"]
+    f, v = draws.factors, draws.values
+    red = {"radius": produce.proximity_radius}
+    mats = [f"fruit{k}" for k in range(n)]
+    for a in range(n):
+        for b in range(a + 1, n):
+            fc = 0.5 * (f["produce.c_n"][a] + f["produce.c_n"][b])
+            normal = dict(pp.normal_params, E_star=_harmonic(v["produce.E_star"][a],
+                                                             v["produce.E_star"][b]))
+            for name in ("c_n", "slope", "intercept", "c_n_max"):
+                if name in normal:
+                    normal[name] = pp.normal_params[name] * fc
+            tangential = dict(pp.tangential_params, G_star=_harmonic(v["produce.G_star"][a],
+                                                                     v["produce.G_star"][b]))
+            sim.set_pair(mats[a], mats[b], pp.normal, normal, pp.tangential, tangential,
+                         damage=pp.damage, reduction="proximity", reduction_params=red)
+        sim.set_pair(mats[a], "wall:default", pw.normal,
+                     dict(pw.normal_params, E_star=v["wall.E_star"][a], c_n=v["wall.c_n"][a]),
+                     pw.tangential, dict(pw.tangential_params, G_star=v["wall.G_star"][a]),
+                     damage=pw.damage, reduction="proximity", reduction_params=red)
+    for k, t in enumerate(templates):
+        sim.add_clump(pos[k], t.pebbles, t.mass, t.inertia, t.r_eq, orientation=q[k],
+                      material=mats[k])
+    box_walls(sim, lo, hi)
+    return sim
+
+
+def test_a_drawn_run_matches_one_material_per_fruit():
+    from variability_cost import box_scene
+
+    n, seed = 8, 5  # two layers: the upper fruit land on the lower ones
+    new, fruits, draws = box_scene(n, 1, seed=seed, drawn=True, representation="sphere",
+                                   dt=2e-5)
+    old = _per_fruit_materials(n, seed, draws)
+    assert len(old._pairs) == n * (n - 1) // 2 + n and len(new._pairs) == 2
+    fruit_pairs = []
+    new.run(steps=2500, callback=lambda s: fruit_pairs.append(
+        int((s.contacts()["body_b"] >= 0).sum())), callback_every=100)
+    old.run(steps=2500)
+    assert max(fruit_pairs) > 0  # fruit-fruit contacts happened
+    assert new.ctl_i[L.C_REBUILDS] == old.ctl_i[L.C_REBUILDS]
+    # the same run up to the rounding of the means (2xy/(x+y) against 2/(1/x+1/y))
+    assert np.allclose(new.positions, old.positions, rtol=0, atol=1e-10)
+    assert np.allclose(new.velocities, old.velocities, rtol=0, atol=1e-8)
+    eo, en = old.energies(), new.energies()
+    assert en["dissipated_normal"] == pytest.approx(eo["dissipated_normal"], rel=1e-8)
+
+
+def test_draws_repeat_with_the_seed_and_change_with_it():
+    from variability_cost import box_scene
+
+    one = box_scene(3, 1, seed=11, drawn=True, representation="sphere", dt=2e-5)
+    two = box_scene(3, 1, seed=11, drawn=True, representation="sphere", dt=2e-5)
+    other = box_scene(3, 1, seed=12, drawn=True, representation="sphere", dt=2e-5)
+    for key, val in one[2].values.items():
+        assert np.array_equal(val, two[2].values[key])
+        assert not np.array_equal(val, other[2].values[key])
+    one[0].run(steps=200)
+    two[0].run(steps=200)
+    assert np.array_equal(one[0].positions, two[0].positions)
+    assert np.array_equal(one[0].pn, two[0].pn)
 
 
 def test_drawn_run_writes_the_values_per_fruit_with_units(scene, tmp_path):
@@ -106,15 +167,20 @@ def test_configure_variability_follows_the_scenario_parameters():
     produce = get_registry().get("produce", "apple")
     mean_sim = Simulation()
     mean = configure_variability(mean_sim, produce, {"seed": 1}, 3)
-    assert mean.materials is None and mean.ledger_transform is None
+    assert mean.draws is None and mean.ledger_transform is None
     assert mean.recorder_kwargs() == {"fruit_values": {}, "ledger_transform": None}
     assert len(mean_sim._pairs) == 2  # produce-produce and produce-wall
     drawn_sim = Simulation()
     drawn = configure_variability(drawn_sim, produce, {"seed": 1, "parameters": "drawn",
                                                        "damage_split": "random"}, 3)
-    assert drawn.materials == ("produce:apple#0", "produce:apple#1", "produce:apple#2")
-    assert len(drawn_sim._pairs) == 3 + 3  # three fruit pairs, three fruit-wall pairs
+    assert len(drawn_sim._pairs) == 2  # the same material pairs: values go per body
+    bodies = [drawn_sim.add_sphere((0.1 * k, 0, 0), 0.035, density=778.0,
+                                   material="produce:apple") for k in range(3)]
+    drawn.apply(drawn_sim, bodies)
+    assert len(drawn_sim._body_params.values) == 3 * 2  # per fruit: vs fruit, vs the wall
     assert callable(drawn.ledger_transform)
     assert "drawn_wall_E_star" in drawn.fruit_values
+    with pytest.raises(ParameterError, match="2 bodies for the draws of 3 fruit"):
+        drawn.apply(drawn_sim, bodies[:2])
     with pytest.raises(ParameterError, match="parameters"):
         configure_variability(Simulation(), produce, {"parameters": "median"}, 3)

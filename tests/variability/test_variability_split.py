@@ -126,13 +126,13 @@ def collide(tmp_path, split, parameters="mean"):
     # walls=(None,): the kernel of the pairs tests (there is no wall in this scene)
     var = configure_variability(sim, produce, {"seed": 1, "parameters": parameters,
                                                "damage_split": split, "split_beta": 2.0}, 2)
-    materials = var.materials or (produce_material(produce),) * 2
     t = produce_templates(produce, [0.07, 0.07], "sphere", seed=0)
     fruits = []
     for k, (x, v) in enumerate(((-0.036, 1.5), (0.036, -1.5))):
         body = sim.add_clump((x, 0, 0), t[k].pebbles, t[k].mass, t[k].inertia, t[k].r_eq,
-                             material=materials[k], velocity=(v, 0, 0))
+                             material=produce_material(produce), velocity=(v, 0, 0))
         fruits.append(Fruit(body, "apple", t[k].diameter, t[k].mass, t[k].mesh))
+    var.apply(sim, fruits)
     rec = RunRecorder(tmp_path / f"{split}-{parameters}.nc", fruits, **var.recorder_kwargs())
     rec.start(sim)
     sim.run(duration=0.02, callback=rec, callback_every=200)

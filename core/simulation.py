@@ -734,8 +734,8 @@ class Simulation:
         steps = self.MIN_STEPS_PER_CONTACT if steps_per_contact is None else steps_per_contact
         best, why = math.inf, "no contact law limits the time step"
         v = self.max_impact_speed
-        # Hoisted out of the pair loop: a run with one material per fruit (drawn parameters,
-        # producedem.variability) has n (n - 1) / 2 pairs, and these are O(bodies) each.
+        # Hoisted out of the pair loop: these are O(bodies) each and a scene may have many
+        # material pairs.
         wall_mats = set(self.pl_mat.tolist()) | set(self.me_mat.tolist())
         wave = self._wave_radius()
         for k, ((a, c), pm) in enumerate(self._pair_list):

@@ -14,7 +14,8 @@ times from the same lattice:
 
 Each runs ``--warmup`` steps (compilation, first contacts), then the three are timed in
 interleaved blocks of ``--steps`` steps (rebuilds included), so load from other jobs on the
-shared machine hits all three alike; medians and their ratio to ``mean`` are printed. Run it
+shared machine hits all three alike (the order rotates each round); medians, their ratio to
+``mean`` and the median of the per-round ratios are printed. Run it
 on one thread (a descheduled thread stalls every parallel region on a shared machine):
 
     NUMBA_NUM_THREADS=1 /work/venv/bin/python benchmarks/variability_settling.py \\
@@ -93,17 +94,21 @@ def main(argv=None) -> None:
               f"prepare {t2 - t1:.2f} s, dt limit {sim.dt_limit:.3g} s, "
               f"{len(sim.contacts()['id'])} contacts after {a.warmup} steps", flush=True)
     per = {m: [] for m in MODES}
-    for _ in range(a.rounds):
-        for mode in MODES:
+    for r in range(a.rounds):
+        # the order rotates from round to round, so no mode always runs first after another
+        for mode in MODES[r % 3:] + MODES[:r % 3]:
             per[mode].append(timed_steps(sims[mode], a.steps))
-    base = float(np.median(per["mean"]))
+    base = np.array(per["mean"])
     for mode in MODES:
         v = np.array(per[mode])
         sim = sims[mode]
+        # the ratio per round pairs blocks run within seconds of each other (same load, same
+        # stage of the settling); its median is the robust figure on a shared machine
         print(f"{mode:9s}: {a.rounds} blocks of {a.steps} steps: median {np.median(v):.1f} "
-              f"us/step ({np.median(v) / base:.3f} x mean), min {v.min():.1f}; "
-              f"{int(sim.ctl_i[L.C_REBUILDS])} rebuilds, {sim.pn.shape[0]} rows now, "
-              f"{len(sim.contacts()['id'])} contacts; blocks: "
+              f"us/step ({np.median(v) / np.median(base):.3f} x mean; median of the per-round "
+              f"ratios {np.median(v / base):.3f}), min {v.min():.1f}; "
+              f"{int(sim.ctl_i[L.C_REBUILDS])} rebuilds ({sim.timings['rebuild']:.2f} s), "
+              f"{sim.pn.shape[0]} rows now, {len(sim.contacts()['id'])} contacts; blocks: "
               + " ".join(f"{x:.0f}" for x in v), flush=True)
 
 

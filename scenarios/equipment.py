@@ -289,14 +289,14 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     from producedem.scenarios.packing import bounding_diameter
     from producedem.scenarios.scene import (
         add_fruits,
-        configure_pairs,
         diameters,
         max_overlap_for,
-    produce_from_params,
+        produce_from_params,
         produce_templates,
         random_quaternions,
         wall_material,
     )
+    from producedem.variability.wiring import configure_variability
 
     tables = params["wall"]
     if not tables:
@@ -332,13 +332,17 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
         sim.add_mesh_wall(mesh, material=wall_material(t.get("material")),
                           motion=mo.fixed() if filling else motion)
     fruits = add_fruits(sim, produce, templates, positions, orientations, poses)
-    used = configure_pairs(sim, produce, walls=[t.get("material") for t in tables],
-                           reduction=params["reduction"],
-                           proximity_radius=params["proximity_radius"] or None, registry=reg)
-    used += [("overlap", overlap.name), ("scenario", NAME)]
+    var = configure_variability(sim, produce, params, n,
+                                walls=[t.get("material") for t in tables],
+                                reduction=params["reduction"],
+                                proximity_radius=params["proximity_radius"] or None,
+                                registry=reg)
+    var.apply(sim, fruits)
+    used = var.used + [("overlap", overlap.name), ("scenario", NAME)]
     return Scene(sim, fruits, walls=[m for m, _ in walls], used=used, overlap=overlap,
                  duration=float(params["duration"]),
-                 wall_motions=[mo.fixed() if filling else m for _, m in walls])
+                 wall_motions=[mo.fixed() if filling else m for _, m in walls],
+                 recorder_kwargs=var.recorder_kwargs())
 
 
 SCENARIO = filled_scenario(

@@ -58,7 +58,6 @@ from producedem.scenarios.base import Scenario
 from producedem.scenarios.extent import UPRIGHT, surface_extent
 from producedem.scenarios.scene import (
     IMPACTOR_MATERIAL,
-    configure_pairs,
     max_overlap_for,
     produce_from_params,
     produce_material,
@@ -170,6 +169,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     """The pendulum scene: the fixed specimen at the origin, the impactor arriving along -x."""
     from producedem.core.simulation import Simulation
     from producedem.registry import get_registry
+    from producedem.variability.wiring import configure_variability
 
     reg = get_registry()
     produce = produce_from_params(params, reg)
@@ -189,11 +189,13 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                          orientation=UPRIGHT, material=pm, mode="fixed")
     hi = surface_extent(t, UPRIGHT, -DIRECTION)[1]
     material, imp = _impactor(params, produce, hi, sim)
-    used = configure_pairs(sim, produce, walls=(None,),
-                           impactor=material == IMPACTOR_MATERIAL,
-                           reduction=params["reduction"],
-                           proximity_radius=params["proximity_radius"] or None, registry=reg)
-    used += [("overlap", overlap.name), ("scenario", NAME)]
+    var = configure_variability(sim, produce, params, 1, walls=(None,),
+                                impactor=material == IMPACTOR_MATERIAL,
+                                reduction=params["reduction"],
+                                proximity_radius=params["proximity_radius"] or None,
+                                registry=reg)
+    var.apply(sim, [body])
+    used = var.used + [("overlap", overlap.name), ("scenario", NAME)]
     from producedem.results.recorder import Fruit
 
     fruits = [Fruit(body, produce.name, t.diameter, t.mass, t.mesh, len(t.pebbles), fixed=True)]
@@ -208,7 +210,8 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
         return state["touched"] and float(s.velocities[imp] @ DIRECTION) < 0.0
 
     return Scene(sim, fruits, walls=[], used=used, overlap=overlap,
-                 duration=float(params["max_duration"]), stop=stop)
+                 duration=float(params["max_duration"]), stop=stop,
+                 recorder_kwargs=var.recorder_kwargs())
 
 
 def _impact_summary(ds: xr.Dataset, params: dict) -> dict[str, tuple[float, str, str]]:

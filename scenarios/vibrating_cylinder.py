@@ -22,7 +22,6 @@ from producedem.core.parameters import Parameter
 from producedem.scenarios.extent import UPRIGHT, surface_extent
 from producedem.scenarios.scene import (
     add_fruits,
-    configure_pairs,
     diameters,
     max_overlap_for,
     produce_from_params,
@@ -62,6 +61,7 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
     from producedem.geometry.equipment import cylinder
     from producedem.registry import get_registry
     from producedem.results.recorder import Fruit
+    from producedem.variability.wiring import configure_variability
 
     reg = get_registry()
     produce = produce_from_params(params, reg)
@@ -95,11 +95,15 @@ def build(params: dict, poses=None, filling: bool = False) -> Scene:
                              **mode)
         fruits.append(Fruit(body, produce.name, bolted.diameter, bolted.mass, bolted.mesh,
                                len(bolted.pebbles), fixed=True))
-    used = configure_pairs(sim, produce, walls=(None,), reduction=params["reduction"],
-                           proximity_radius=params["proximity_radius"] or None, registry=reg)
-    used += [("overlap", overlap.name), ("scenario", NAME)]
+    var = configure_variability(sim, produce, params, len(fruits), walls=(None,),
+                                reduction=params["reduction"],
+                                proximity_radius=params["proximity_radius"] or None,
+                                registry=reg)
+    var.apply(sim, fruits)
+    used = var.used + [("overlap", overlap.name), ("scenario", NAME)]
     return Scene(sim, fruits, walls=[mesh], used=used, overlap=overlap,
-                 duration=float(params["duration"]), wall_motions=[motion])
+                 duration=float(params["duration"]), wall_motions=[motion],
+                 recorder_kwargs=var.recorder_kwargs())
 
 
 SCENARIO = filled_scenario(

@@ -99,9 +99,10 @@ class ResultsWriter:
         if var.dtype[0] in "iu":
             fill = False
         dtype = str if var.dtype == "str" else var.dtype
+        # Every numeric variable is deflated: the static fruit meshes (20 000 faces a fruit,
+        # sorted indices) are most of a file and shrink several times; level 1 costs little.
         v = self._ds.createVariable(name, dtype, var.dims, fill_value=fill,
-                                    zlib=var.dtype != "str" and "time" in var.dims,
-                                    complevel=1)
+                                    zlib=var.dtype != "str", shuffle=True, complevel=1)
         v.units = var.units
         v.long_name = var.long_name
         if data is not None:

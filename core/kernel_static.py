@@ -55,6 +55,25 @@ def _chunk(c, n):
     return (c * n) // NCHUNK, ((c + 1) * n) // NCHUNK
 
 
+#: Parallel iterations of each pass: each runs NCHUNK // NCALL consecutive chunks through one
+#: call of the pass's serial ``_*_chunks`` function. The passes are split this way so that the
+#: loop body is compiled once as an ordinary function: as the body of a ``prange`` it went
+#: through the parfor passes and was lowered again as the parallel gufunc, which made the five
+#: parallel passes ~60 % of a cold compile (benchmarks/compile_time.py, docs/performance.md).
+#: A call per iteration costs ~100 ns (the arrays are passed as their fields), so not one per
+#: chunk; 16 iterations still split the chunks evenly over up to 16 threads.
+NCALL = 16
+
+
+@numba.njit(forceinline=True)
+def _first(g):
+    """First chunk of parallel iteration ``g``, unsigned like the index of a ``prange`` (the
+    outer typing pass sees ``g`` as int64, the gufunc as uint64: one type, one compile of the
+    chunk function; and the chunk and slot indices stay unsigned as they were under
+    ``prange(NCHUNK)``, which spares the negative-index checks of every array access)."""
+    return numba.uint64(g) * numba.uint64(NCHUNK // NCALL)
+
+
 @numba.njit(forceinline=True)
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
@@ -179,6 +198,18 @@ def _end_contact(s, si):
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
                       f_plane, f_motion):
+    """All chunks, in parallel, through :func:`_contacts_geometry_chunks` (see :data:`NCALL`)."""
+    for g in numba.prange(NCALL):
+        _contacts_geometry_chunks(_first(g), _first(g + 1), si, sf, p_pos,
+                                  p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
+                                  m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane,
+                                  f_motion)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
+                              f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
+                              s_kind, f_plane, f_motion):
     """Geometry of every slot; ``live[s]`` becomes 1 for touching slots and stays 1 for slots
     touching at the last step (their end is processed by the force pass, which resets it).
 
@@ -186,7 +217,7 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
     rejected from the compact ``s_pa``/``s_pb``/``s_kind`` columns without touching their
     wide slot rows (the memory traffic, not the arithmetic, is what costs)."""
     n = si.shape[0]
-    for c in numba.prange(NCHUNK):
+    for c in range(c0, c1):
         lo, hi = _chunk(c, n)
         worst = 0.0
         ws = -1
@@ -255,11 +286,22 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
 @numba.njit(cache=True, parallel=True)
 def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
                 b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live):
+    """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`)."""
+    for g in numba.prange(NCALL):
+        _gather_kick_chunks(_first(g), _first(g + 1), h, gravity, si, sf,
+                            bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force, b_torque,
+                            b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
+                        b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
+                        chunk_i, live):
     """Per-body sum of its contact forces and torques in a fixed order (no races), then the
     closing half kick of free bodies (v += h (F/m + g), L += h torque; omega from L) and a
     finiteness check (chunk_i[c, 3]: a non-finite body or -1)."""
     nb = b_pos.shape[0]
-    for c in numba.prange(NCHUNK):
+    for c in range(c0, c1):
         lo, hi = _chunk(c, nb)
         bad = -1
         for i in range(lo, hi):
@@ -343,6 +385,18 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
 def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
           b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax,
           p_off, p_pos, m_state, chunk_f, b_rot):
+    """All chunks, in parallel, through :func:`_drift_chunks` (see :data:`NCALL`)."""
+    for g in numba.prange(NCALL):
+        _drift_chunks(_first(g), _first(g + 1), dt, h, gravity, b_invm,
+                      b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp,
+                      b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off,
+                      p_pos, m_state, chunk_f, b_rot)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos,
+                  b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
+                  b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, b_rot):
     """Opening half kick (h) and drift (dt) of free bodies (velocity, rotation splitting),
     kinematic bodies to their prescribed pose; place pebbles; record the largest two pebble
     displacements per chunk since the last rebuild in chunk_f[c, 1] and chunk_f[c, 2], and
@@ -352,7 +406,7 @@ def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_
     + h * old acceleration) for velocity-dependent (damping) forces, which makes them second
     order."""
     nb = b_pos.shape[0]
-    for c in numba.prange(NCHUNK):
+    for c in range(c0, c1):
         lo, hi = _chunk(c, nb)
         worst = 0.0
         second = 0.0

@@ -21,14 +21,23 @@ from producedem.core.motion import motion_state
 from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
-from producedem.core.kernel_static import (_check_bodies, _chunk, _end_contact,
-    _facet_rejected, _geometry, _start_contact, contacts_geometry, drift, gather_kick,
+from producedem.core.kernel_static import (NCALL, _check_bodies, _chunk, _end_contact,
+    _facet_rejected, _first, _geometry, _start_contact, contacts_geometry, drift, gather_kick,
     update_walls, wall_displacement, watch_violated)
 
 
 @numba.njit(cache=True, parallel=True)
 def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                     live):
+    """All chunks in parallel through :func:`_contacts_groups_chunks` (``kernel_static.NCALL``)."""
+    for g in numba.prange(NCALL):
+        _contacts_groups_chunks(_first(g), _first(g + 1), si, sf, gptr, act,
+                                f_edges, f_verts, e_verts, pair_red, prd, t, step, live)
+
+
+@numba.njit(cache=True, error_model='numpy')
+def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t,
+                            step, live):
     """Per body pair: facet de-duplication, contact start/end, inheritance, reduction.
 
     Only ``live`` slots (touching now or at the last step) can change state; the others are
@@ -38,7 +47,7 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
     gmax = 1
     for g in range(ng):
         gmax = max(gmax, gptr[g + 1] - gptr[g])
-    for c in numba.prange(NCHUNK):
+    for c in range(c0, c1):
         lo, hi = _chunk(c, ng)
         idx = np.empty(gmax, dtype=np.int64)  # the group's live slots, ascending
         for g in range(lo, hi):
@@ -136,8 +145,22 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
                     chunk_i, live):
+    """All chunks in parallel through :func:`_contacts_forces_chunks` (``kernel_static.NCALL``)."""
+    for g in numba.prange(NCALL):
+        _contacts_forces_chunks(_first(g), _first(g + 1), grouped, damage,
+                                si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
+                                b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
+                                pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
+                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live)
+
+
+@numba.njit(cache=True, error_model='numpy')
+def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
+                            b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
+                            me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
+                            pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live):
     n = si.shape[0]
-    for c in numba.prange(NCHUNK):
+    for c in range(c0, c1):
         lo, hi = _chunk(c, n)
         worst = chunk_f[c, 0]
         ws = chunk_i[c, 0]

@@ -22,7 +22,11 @@ from producedem.core.trigeom import closest_on_triangle
 @numba.njit(cache=True)
 def _grow_i(a, n):
     b = np.empty((max(2 * a.shape[0], n), a.shape[1]), dtype=a.dtype)
-    b[: a.shape[0]] = a
+    # Element by element, not ``b[:len(a)] = a``: an array-to-slice assignment compiles Numba's
+    # shape-mismatch error message (string formatting), 2.5 s of a cold first run.
+    for i in range(a.shape[0]):
+        for k in range(a.shape[1]):
+            b[i, k] = a[i, k]
     return b
 
 

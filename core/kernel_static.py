@@ -67,10 +67,8 @@ NCALL = 16
 
 @numba.njit(forceinline=True)
 def _first(g):
-    """First chunk of parallel iteration ``g``, unsigned like the index of a ``prange`` (the
-    outer typing pass sees ``g`` as int64, the gufunc as uint64: one type, one compile of the
-    chunk function; and the chunk and slot indices stay unsigned as they were under
-    ``prange(NCHUNK)``, which spares the negative-index checks of every array access)."""
+    """First chunk of parallel iteration ``g`` as uint64: the outer typing pass sees ``g`` as
+    int64, the gufunc as uint64, and one type means one compile of the chunk function."""
     return numba.uint64(g) * numba.uint64(NCHUNK // NCALL)
 
 

@@ -2,6 +2,12 @@
 
 The generated kernel (:mod:`producedem.core.codegen`) imports these; only the contact-force
 and bookkeeping passes that call the laws are generated per combination of laws.
+
+Every kernel function is compiled with ``error_model="numpy"`` (a float division by zero gives
+inf or nan, which the kernel's finiteness checks report, instead of raising): the bodies of the
+parallel passes always ran so, as parfor gufuncs do, and one error model for the whole kernel
+keeps Numba from building every overloaded helper (``min``, ``np.empty``, ...) twice, once per
+set of compile flags (about 2 s of a cold first run, ``docs/performance.md``).
 """
 
 import math
@@ -50,29 +56,41 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _chunk(c, n):
     return (c * n) // NCHUNK, ((c + 1) * n) // NCHUNK
 
 
-#: Parallel iterations of each pass: each runs NCHUNK // NCALL consecutive chunks through one
-#: call of the pass's serial ``_*_chunks`` function. The passes are split this way so that the
-#: loop body is compiled once as an ordinary function: as the body of a ``prange`` it went
+#: Parallel iterations of a pass when its caller does not say how many threads run it. Each
+#: parallel pass is ``for g in prange(nb)`` over ``nb`` blocks of consecutive chunks, one call
+#: of the pass's serial ``_*_chunks`` function per block. The passes are split this way so that
+#: the loop body is compiled once as an ordinary function: as the body of a ``prange`` it went
 #: through the parfor passes and was lowered again as the parallel gufunc, which made the five
 #: parallel passes ~60 % of a cold compile (benchmarks/compile_time.py, docs/performance.md).
-#: A call per iteration costs ~100 ns (the arrays are passed as their fields), so not one per
-#: chunk; 16 iterations still split the chunks evenly over up to 16 threads.
+#: A call costs ~150 ns (the arrays are passed as their fields), so the kernel passes the
+#: number of threads (``ctl_i[C_FLAGS] // FLAG_THREADS``, set by the Simulation) and each
+#: thread makes one call. The chunk functions are called from the parallel region even on one
+#: thread: the gufunc's arguments are marked no-alias, and called from serial code the force
+#: pass measured 3x slower.
 NCALL = 16
 
 
-@numba.njit(forceinline=True)
-def _first(g):
-    """First chunk of parallel iteration ``g`` as uint64: the outer typing pass sees ``g`` as
+@numba.njit(forceinline=True, error_model="numpy")
+def _blocks(nt):
+    """Parallel iterations for ``nt`` threads (``NCALL`` when not known): one per thread."""
+    if nt < 1:
+        return NCALL
+    return min(nt, NCHUNK)
+
+
+@numba.njit(forceinline=True, error_model="numpy")
+def _first(g, nb):
+    """First chunk of block ``g`` of ``nb``, as uint64: the outer typing pass sees ``g`` as
     int64, the gufunc as uint64, and one type means one compile of the chunk function."""
-    return numba.uint64(g) * numba.uint64(NCHUNK // NCALL)
+    return numba.uint64((numba.int64(g) * NCHUNK) // nb)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
     """Overlap, normal (B -> A) and contact point of slot s at the current positions.
@@ -172,7 +190,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     return delta / rmin
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _start_contact(s, si, sf, t, step):
     # Stable, unique and independent of thread scheduling: creation step and slot.
     si[s, CID] = step * 16777216 + s
@@ -184,7 +202,7 @@ def _start_contact(s, si, sf, t, step):
         sf[s, k] = 0.0
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _end_contact(s, si):
     si[s, CID] = -1
     si[s, LAW] = 0
@@ -192,13 +210,15 @@ def _end_contact(s, si):
     si[s, ROW_B] = -1
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
-                      f_plane, f_motion):
-    """All chunks, in parallel, through :func:`_contacts_geometry_chunks` (see :data:`NCALL`)."""
-    for g in numba.prange(NCALL):
-        _contacts_geometry_chunks(_first(g), _first(g + 1), si, sf, p_pos,
+                      f_plane, f_motion, nt=0):
+    """All chunks, in parallel, through :func:`_contacts_geometry_chunks` (see :data:`NCALL`;
+    ``nt``: threads)."""
+    nb = _blocks(nt)
+    for g in numba.prange(nb):
+        _contacts_geometry_chunks(_first(g, nb), _first(g + 1, nb), si, sf, p_pos,
                                   p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
                                   m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane,
                                   f_motion)
@@ -250,7 +270,7 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         chunk_i[c, 0] = ws
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     """Edge/vertex contact already represented by a face/edge contact of the same pebble
     (``idx[:nl]``: the group's live slots, the only ones that can touch)."""
@@ -281,12 +301,15 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     return False
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
-                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live):
-    """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`)."""
-    for g in numba.prange(NCALL):
-        _gather_kick_chunks(_first(g), _first(g + 1), h, gravity, si, sf,
+                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live,
+                nt=0):
+    """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`;
+    ``nt``: threads)."""
+    nb = _blocks(nt)
+    for g in numba.prange(nb):
+        _gather_kick_chunks(_first(g, nb), _first(g + 1, nb), h, gravity, si, sf,
                             bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force, b_torque,
                             b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live)
 
@@ -362,7 +385,7 @@ def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_p
         chunk_i[c, 3] = bad
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n):
     for m in range(m_kind.shape[0]):
         motion_state(m_kind[m], m_par[m], t, m_state[m])
@@ -379,13 +402,15 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model="numpy")
 def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
           b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax,
-          p_off, p_pos, m_state, chunk_f, b_rot):
-    """All chunks, in parallel, through :func:`_drift_chunks` (see :data:`NCALL`)."""
-    for g in numba.prange(NCALL):
-        _drift_chunks(_first(g), _first(g + 1), dt, h, gravity, b_invm,
+          p_off, p_pos, m_state, chunk_f, b_rot, nt=0):
+    """All chunks, in parallel, through :func:`_drift_chunks` (see :data:`NCALL`;
+    ``nt``: threads)."""
+    nb = _blocks(nt)
+    for g in numba.prange(nb):
+        _drift_chunks(_first(g, nb), _first(g + 1, nb), dt, h, gravity, b_invm,
                       b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp,
                       b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off,
                       p_pos, m_state, chunk_f, b_rot)
@@ -504,7 +529,7 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
         chunk_f[c, 2] = second
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def wall_displacement(m_state, m_ref, m_extent):
     worst = 0.0
     for m in range(m_state.shape[0]):
@@ -521,14 +546,14 @@ def wall_displacement(m_state, m_ref, m_extent):
     return worst
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
     """Angle [rad] turned from orientation q0 to q."""
     rw, rx, ry, rz = qmul(q0w, -q0x, -q0y, -q0z, qw, qx, qy, qz)
     return 2.0 * math.asin(min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
                    m_state, m_ref, me_motion, meshes_only):
     """True when the candidate lists may have gone stale since the last rebuild.
@@ -573,7 +598,7 @@ def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wa
     return False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _check_bodies(ctl_i, chunk_i):
     """False (and the error recorded) when gather_kick found a non-finite body."""
     for c in range(NCHUNK):

@@ -15,23 +15,26 @@ from producedem.core.layout import (A, B, BODY_A, BODY_B, CID, CPX, CPY, CPZ, DD
     L_CID, L_BODY, L_KIND, L_SET, L_GX, L_GY, L_GZ, L_LX, L_LY, L_LZ, L_PF, L_TIME, L_BV, L_BA,
     L_BD, C_T, C_DISS_N, C_DISS_T, C_STEP, C_TARGET, C_PHASE, C_STATUS, C_ROWS, C_ERR_BODY,
     C_ERR_CONTACT, C_ERR_CODE, C_ERR_STEP, C_FLAGS, C_MAX_OVERLAP, FLAG_GROUPED, FLAG_DAMAGE,
+    FLAG_THREADS,
     PHASE_START, PHASE_MID, PHASE_DONE, ST_DONE,
     ST_REBUILD, ST_GROW, ST_ERROR, ERR_NONFINITE, ERR_OVERLAP)
 from producedem.core.motion import motion_state
 from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
-from producedem.core.kernel_static import (NCALL, _check_bodies, _chunk, _end_contact,
+from producedem.core.kernel_static import (_blocks, _check_bodies, _chunk, _end_contact,
     _facet_rejected, _first, _geometry, _start_contact, contacts_geometry, drift, gather_kick,
     update_walls, wall_displacement, watch_violated)
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model='numpy')
 def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
-                    live):
-    """All chunks in parallel through :func:`_contacts_groups_chunks` (``kernel_static.NCALL``)."""
-    for g in numba.prange(NCALL):
-        _contacts_groups_chunks(_first(g), _first(g + 1), si, sf, gptr, act,
+                    live, nt=0):
+    """All chunks in parallel through :func:`_contacts_groups_chunks` (``nt`` threads, see
+    ``kernel_static.NCALL``)."""
+    nb = _blocks(nt)
+    for g in numba.prange(nb):
+        _contacts_groups_chunks(_first(g, nb), _first(g + 1, nb), si, sf, gptr, act,
                                 f_edges, f_verts, e_verts, pair_red, prd, t, step, live)
 
 
@@ -120,7 +123,7 @@ def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts
                     _end_contact(s, si)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model='numpy')
 def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
     if fn > l_f[row, L_PF]:
         l_f[row, L_PF] = fn
@@ -139,15 +142,17 @@ def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
         l_f[row, L_BD] = bd
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, error_model='numpy')
 def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live):
-    """All chunks in parallel through :func:`_contacts_forces_chunks` (``kernel_static.NCALL``)."""
-    for g in numba.prange(NCALL):
-        _contacts_forces_chunks(_first(g), _first(g + 1), grouped, damage,
+                    chunk_i, live, nt=0):
+    """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
+    ``kernel_static.NCALL``)."""
+    nb = _blocks(nt)
+    for g in numba.prange(nb):
+        _contacts_forces_chunks(_first(g, nb), _first(g + 1, nb), grouped, damage,
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
@@ -329,7 +334,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         chunk_i[c, 2] = need
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _needs_rows(chunk_i):
     """Whether the last force pass found an acting contact above its damage threshold with no
     ledger row yet (counted per chunk), so the serial scan of every slot is skipped otherwise."""
@@ -339,7 +344,7 @@ def _needs_rows(chunk_i):
     return False
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ctl_i):
     """Give every acting contact above its damage threshold its ledger rows (sequential, so
     row numbers are deterministic). Idempotent; False when the ledger is too small."""
@@ -375,7 +380,7 @@ def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ct
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
@@ -387,17 +392,18 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     chunk_i[:, 0] = -1
     grouped = (ctl_i[C_FLAGS] & FLAG_GROUPED) != 0
     damage = (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0
+    nt = ctl_i[C_FLAGS] // FLAG_THREADS
     if grouped:
         contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                           me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
-                          f_plane, f_motion)
+                          f_plane, f_motion, nt)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
-                        live)
+                        live, nt)
     contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live)
+                    chunk_i, live, nt)
     worst = 0.0
     ws = -1
     bad = -1
@@ -422,7 +428,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model='numpy')
 def advance(ctl_i, ctl_f, dt, gravity, skin,
             b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_invm, b_inertia, b_mode, b_motion,
             b_pos0,
@@ -442,6 +448,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
     """
     ctl_i[C_STATUS] = ST_DONE
     phase = ctl_i[C_PHASE]
+    nt = ctl_i[C_FLAGS] // FLAG_THREADS
     if phase == PHASE_START or phase == PHASE_MID:
         ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
                      b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
@@ -454,7 +461,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             return
         gather_kick(0.5 * dt if phase == PHASE_MID else 0.0, gravity, si, sf, bs_ptr, bs_idx,
                     bs_sign, b_pos, p_pos, p_rad, b_force, b_torque, b_mode, b_vel, b_L,
-                    b_omega, b_q, b_invm, b_inertia, chunk_i, live)
+                    b_omega, b_q, b_invm, b_inertia, chunk_i, live, nt)
         if not _check_bodies(ctl_i, chunk_i):
             ctl_i[C_STATUS] = ST_ERROR
             return
@@ -475,7 +482,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
         drift(dt, 0.5 * dt, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel,
               b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
               b_ref_q, b_offmax,
-              p_off, p_pos, m_state, chunk_f, b_rot)
+              p_off, p_pos, m_state, chunk_f, b_rot, nt)
         # Two bodies can have closed the gap between them only if their displacements sum
         # past it. Below the skin nothing can be stale; above it, the watched pairs and the
         # body-wall gaps of the last rebuild decide (a fruit in free flight, far from all
@@ -509,7 +516,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             return
         gather_kick(0.5 * dt, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
                     b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
-                    chunk_i, live)
+                    chunk_i, live, nt)
         if not _check_bodies(ctl_i, chunk_i):
             ctl_i[C_STATUS] = ST_ERROR
             return

@@ -813,6 +813,8 @@ class Simulation:
             small = len(self.si) + self.nb < self.PARALLEL_MIN_WORK
             n = 1 if small else numba.config.NUMBA_NUM_THREADS
         n = min(n, numba.config.NUMBA_NUM_THREADS)
+        # The kernel's parallel passes make one call per thread (kernel_static.NCALL).
+        self.ctl_i[L.C_FLAGS] = self.ctl_i[L.C_FLAGS] % L.FLAG_THREADS + L.FLAG_THREADS * n
         previous = numba.get_num_threads()
         numba.set_num_threads(n)
         try:

@@ -75,11 +75,22 @@ def test_optional_parameters_are_omitted_and_recorded():
     assert [r.params["scale.c_n"] for r in runs] == [1.0, 1.0, 1.0, 1.5, 0.5]
 
 
-def test_unknown_study_and_missing_drum():
+def test_unknown_study_and_missing_drum(monkeypatch):
+    """An unknown study lists the known ones; a study whose scenario is not installed (here
+    the registry is made to lack the drum) names it before anything runs."""
+    from producedem.registry.errors import UnknownPluginError
+
     with pytest.raises(ParameterError, match="known: proximity-radius, contact-parameters"):
         get_study("moduli")
-    if _has_drum():
-        pytest.skip("rotating-drum is registered: the quick runs below cover it")
+    reg = get_registry()
+    real = reg.get
+
+    def without_drum(kind, name):
+        if kind == "scenario" and name == "rotating-drum":
+            raise UnknownPluginError("unknown scenario 'rotating-drum'")
+        return real(kind, name)
+
+    monkeypatch.setattr(reg, "get", without_drum)
     with pytest.raises(ParameterError, match="'rotating-drum' .*not installed"):
         run_study("proximity-radius", quick=True)
 

@@ -137,18 +137,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     else:
         f = si[s, B]
         mot = me_motion[si[s, WALL]]
-        qw = m_state[mot, 3]
-        qx = m_state[mot, 4]
-        qy = m_state[mot, 5]
-        qz = m_state[mot, 6]
-        cx = m_state[mot, 7]
-        cy = m_state[mot, 8]
-        cz = m_state[mot, 9]
-        lx, ly, lz = qrot_inv(qw, qx, qy, qz, xa - m_state[mot, 0] - cx,
-                              ya - m_state[mot, 1] - cy, za - m_state[mot, 2] - cz)
-        lx += cx
-        ly += cy
-        lz += cz
+        lx, ly, lz = to_reference(m_state, mot, xa, ya, za)
         px, py, pz, code = closest_on_triangle(
             lx, ly, lz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2], fv[f, 1, 0], fv[f, 1, 1],
             fv[f, 1, 2], fv[f, 2, 0], fv[f, 2, 1], fv[f, 2, 2])
@@ -159,7 +148,8 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
         if d2 < ra * ra and d2 > 0.0:
             d = math.sqrt(d2)
             delta = ra - d
-            nx, ny, nz = qrot(qw, qx, qy, qz, dx / d, dy / d, dz / d)
+            nx, ny, nz = qrot(m_state[mot, 3], m_state[mot, 4], m_state[mot, 5],
+                              m_state[mot, 6], dx / d, dy / d, dz / d)
             if code == 0:
                 feat = 0
             elif code <= 3:

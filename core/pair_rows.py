@@ -22,8 +22,9 @@ import numba
 import numpy as np
 
 from producedem.core import layout as L
+from producedem.core.parameters import COMBINE_RULES
 
-ARITHMETIC, HARMONIC = 0, 1  # producedem.core.parameters.COMBINE_RULES
+HARMONIC = COMBINE_RULES["harmonic"]
 
 
 @numba.njit(cache=True)
@@ -49,6 +50,17 @@ def _slot_rows(si, s, b_mat, pl_mat, me_mat, pair_of, b_own):
         return pair_of[b_mat[i], b_mat[j]], b_own[i, b_mat[j]], b_own[j, b_mat[i]]
     m = pl_mat[si[s, L.WALL]] if si[s, L.KIND] == L.PLANE else me_mat[si[s, L.WALL]]
     return pair_of[b_mat[i], m], b_own[i, m], -1
+
+
+@numba.njit(cache=True)
+def pair_values(rule_n, rule_t, pn0, pt0, k, oa, ob, out_n, out_t):
+    """Write into ``out_n``/``out_t`` the values of a body-body contact of material pair
+    ``k`` whose bodies have own rows ``oa``/``ob`` (-1: none, the body then contributing the
+    material pair's values), combined column by column by the pair's rules."""
+    xa = oa if oa >= 0 else k
+    xb = ob if ob >= 0 else k
+    combine_row(rule_n[k], pn0[xa], pn0[xb], out_n)
+    combine_row(rule_t[k], pt0[xa], pt0[xb], out_t)
 
 
 @numba.njit(cache=True)
@@ -110,11 +122,7 @@ def assign_rows(si, b_mat, pl_mat, me_mat, pair_of, b_own, rule_n, rule_t, pn0, 
             pi = si[s, L.BODY_A]
             pj = si[s, L.BODY_B]
             r += 1
-            # a body without own values contributes the material pair's value
-            xa = oa if oa >= 0 else k
-            xb = ob if ob >= 0 else k
-            combine_row(rule_n[k], pn0[xa], pn0[xb], pn[r])
-            combine_row(rule_t[k], pt0[xa], pt0[xb], pt[r])
+            pair_values(rule_n, rule_t, pn0, pt0, k, oa, ob, pn[r], pt[r])
             prd[r] = prd0[k]
             nlaw[r] = nlaw0[k]
             tlaw[r] = tlaw0[k]

@@ -431,15 +431,13 @@ class Simulation:
             names = {v: n for n, v in self._materials.items()}
             raise ParameterError(f"no contact model for materials {names[mb]!r} and "
                                  f"{names[mo]!r}")
-        xa = oa if oa >= 0 else k
         if isinstance(other, str) or (oa < 0 and ob < 0):
             # a wall contact uses the body's own row as it is, two plain bodies the pair's
-            rn, rt = pn0[xa].copy(), pt0[xa].copy()
+            x = oa if oa >= 0 else k
+            rn, rt = pn0[x].copy(), pt0[x].copy()
         else:
-            xb = ob if ob >= 0 else k
             rn, rt = np.empty(pn0.shape[1]), np.empty(pt0.shape[1])
-            pair_rows.combine_row(self.rule_n[k], pn0[xa], pn0[xb], rn)
-            pair_rows.combine_row(self.rule_t[k], pt0[xa], pt0[xb], rt)
+            pair_rows.pair_values(self.rule_n, self.rule_t, pn0, pt0, k, oa, ob, rn, rt)
         pm = self._pair_list[k][1]
         return {"normal": as_dict(pm.normal, rn), "tangential": as_dict(pm.tangential, rt)}
 

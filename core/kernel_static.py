@@ -13,6 +13,7 @@ set of compile flags (about 2 s of a cold first run, ``docs/performance.md``).
 import math
 
 import numba
+import numpy as np
 
 from producedem.core.layout import (
     BODY_A,
@@ -414,7 +415,8 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
     kinematic bodies to their prescribed pose; place pebbles; record the largest two pebble
     displacements per chunk since the last rebuild in chunk_f[c, 1] and chunk_f[c, 2], and
     each body's rotational part of it (farthest pebble offset x angle turned) [m] in
-    ``b_rot``.
+    ``b_rot``, and in chunk_f[c, 3] the largest displacement of a body in this step (its
+    translation plus the change of its rotational part: :func:`watch_margin`'s budget).
     ``b_vp``/``b_wp`` get the velocities predicted at the end of the step (half-step velocity
     + h * old acceleration) for velocity-dependent (damping) forces, which makes them second
     order."""
@@ -423,13 +425,17 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
         lo, hi = _chunk(c, nb)
         worst = 0.0
         second = 0.0
+        umax = 0.0
         for i in range(lo, hi):
             mode = b_mode[i]
+            u = 0.0
             if mode == 0:
                 for k in range(3):
                     b_vel[i, k] += h * (b_force[i, k] * b_invm[i] + gravity[k])
                     b_L[i, k] += h * b_torque[i, k]
                     b_pos[i, k] += dt * b_vel[i, k]
+                u = dt * math.sqrt(b_vel[i, 0] * b_vel[i, 0] + b_vel[i, 1] * b_vel[i, 1]
+                                   + b_vel[i, 2] * b_vel[i, 2])
                 qw = b_q[i, 0]
                 qx = b_q[i, 1]
                 qy = b_q[i, 2]
@@ -470,9 +476,14 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
                 ms = m_state[b_motion[i]]
                 x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[i, 0] - ms[7],
                                b_pos0[i, 1] - ms[8], b_pos0[i, 2] - ms[9])
-                b_pos[i, 0] = x + ms[7] + ms[0]
-                b_pos[i, 1] = y + ms[8] + ms[1]
-                b_pos[i, 2] = z + ms[9] + ms[2]
+                bx = x + ms[7] + ms[0]
+                by = y + ms[8] + ms[1]
+                bz = z + ms[9] + ms[2]
+                u = math.sqrt((bx - b_pos[i, 0]) ** 2 + (by - b_pos[i, 1]) ** 2
+                              + (bz - b_pos[i, 2]) ** 2)
+                b_pos[i, 0] = bx
+                b_pos[i, 1] = by
+                b_pos[i, 2] = bz
                 qw, qx, qy, qz = qmul(ms[3], ms[4], ms[5], ms[6], b_q0[i, 0], b_q0[i, 1],
                                       b_q0[i, 2], b_q0[i, 3])
                 b_q[i, 0] = qw
@@ -508,6 +519,9 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
                                       -b_ref_q[i, 3], qw, qx, qy, qz)
                 sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
                 rot = b_offmax[i] * 2.0 * math.asin(sv)
+            u += abs(rot - b_rot[i])
+            if u > umax:
+                umax = u
             b_rot[i] = rot
             disp += rot
             if disp > worst:
@@ -517,6 +531,7 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
                 second = disp
         chunk_f[c, 1] = worst
         chunk_f[c, 2] = second
+        chunk_f[c, 3] = umax
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -544,9 +559,9 @@ def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
-                   m_state, m_ref, me_motion, meshes_only):
-    """True when the candidate lists may have gone stale since the last rebuild.
+def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
+                 m_state, m_ref, me_motion, meshes_only):
+    """Slack [m] left before the candidate lists may go stale; negative when they may have.
 
     Bodies ``i``, ``j`` of a watched pair can have closed at most
     ``|dx_i - dx_j| + rot_i + rot_j`` [m] of the gap between them (``dx``: translation since
@@ -555,7 +570,15 @@ def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wa
     carried by a drum) never close it. Against the walls, body ``i`` may close
     ``|dx_i| + rot_i + wall_disp``; when every wall is a mesh (``meshes_only``), its motion
     relative to each mesh, measured in the mesh's frame as the broad phase searches it, decides
-    instead. Both against ``b_wlim`` (the body's gap to the walls, at least the skin)."""
+    instead. Both against ``b_wlim`` (the body's gap to the walls, at least the skin).
+
+    The slack is the smallest of these differences. No term can shrink by more than
+    ``2 u + |change of wall_disp|`` in a step whose largest body displacement is ``u``
+    (:func:`drift`'s ``chunk_f[c, 3]``), so the kernel asks again only once that much has
+    been used up: the decision is the one an every-step check would make. A body past its
+    plain wall limit that passes the mesh-frame test leaves no slack (0: asked at the next
+    step), because the mesh's own motion would have to be bounded too."""
+    margin = np.inf
     for k in range(w_pairs.shape[0]):
         i = w_pairs[k, 0]
         j = w_pairs[k, 1]
@@ -563,17 +586,22 @@ def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wa
         for c in range(3):
             d = (b_pos[i, c] - b_ref_pos[i, c]) - (b_pos[j, c] - b_ref_pos[j, c])
             d2 += d * d
-        if math.sqrt(d2) + b_rot[i] + b_rot[j] > w_lim[k]:
-            return True
+        slack = w_lim[k] - (math.sqrt(d2) + b_rot[i] + b_rot[j])
+        if slack < margin:
+            margin = slack
+            if margin < 0.0:
+                return margin
     for i in range(b_pos.shape[0]):
         d2 = 0.0
         for c in range(3):
             d = b_pos[i, c] - b_ref_pos[i, c]
             d2 += d * d
-        if math.sqrt(d2) + b_rot[i] + wall_disp <= b_wlim[i]:
+        slack = b_wlim[i] - (math.sqrt(d2) + b_rot[i] + wall_disp)
+        if slack >= 0.0:
+            margin = min(margin, slack)
             continue
         if not meshes_only:
-            return True
+            return slack
         for m in range(me_motion.shape[0]):
             mot = me_motion[m]
             x, y, z = to_reference(m_state, mot, b_pos[i, 0], b_pos[i, 1], b_pos[i, 2])
@@ -584,8 +612,9 @@ def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wa
             rel = math.sqrt((x - x0) ** 2 + (y - y0) ** 2 + (z - z0) ** 2) + b_rot[i] + \
                 b_offmax[i] * turn
             if rel > b_wlim[i]:
-                return True
-    return False
+                return b_wlim[i] - rel
+        margin = 0.0
+    return margin
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -24,7 +24,7 @@ from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.kernel_static import (_blocks, _check_bodies, _chunk, _end_contact,
     _facet_rejected, _first, _start_contact, contacts_geometry, drift, gather_kick,
-    update_walls, wall_displacement, watch_violated)
+    update_walls, wall_displacement, watch_margin)
 
 
 # A suppressed contact may be this much deeper than the acting contact covering it before the
@@ -581,9 +581,13 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             ctl_i[C_STATUS] = ST_GROW
             return
     wall_disp = 0.0
+    # What is left of the watch's slack since it was last computed (watch_margin): while it
+    # lasts, the watch would say "not stale" and is not asked. Negative: ask.
+    budget = -1.0
     while ctl_i[C_STEP] < ctl_i[C_TARGET]:
         ctl_f[C_T] += dt
         update_walls(ctl_f[C_T], m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
+        wd_old = wall_disp
         if m_kind.shape[0] > 0:
             wall_disp = wall_displacement(m_state, m_ref, m_extent)
         drift(dt, 0.5 * dt, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel,
@@ -597,6 +601,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
         # the two largest displacements.
         d1 = 0.0
         d2 = 0.0
+        umax = 0.0
         for c in range(NCHUNK):
             a = chunk_f[c, 1]
             b = chunk_f[c, 2]
@@ -605,13 +610,18 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                 d1 = a
             elif a > d2:
                 d2 = a
+            umax = max(umax, chunk_f[c, 3])
+        # (the 1e-12 m per step covers the rounding of the slack's own evaluation)
+        budget -= 2.0 * umax + abs(wall_disp - wd_old) + 1e-12
         ctl_i[C_PHASE] = PHASE_MID
-        if (d1 + d2 > skin or d1 + wall_disp > skin) and (
-                d1 + d2 > far_lim or watch_violated(b_pos, b_ref_pos, b_rot, b_offmax,
-                                                     w_pairs, w_lim, b_wlim, wall_disp,
-                                                     m_state, m_ref, me_motion, meshes_only)):
-            ctl_i[C_STATUS] = ST_REBUILD
-            return
+        if (d1 + d2 > skin or d1 + wall_disp > skin) and (d1 + d2 > far_lim or budget < 0.0):
+            if d1 + d2 <= far_lim:
+                budget = watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim,
+                                      b_wlim, wall_disp, m_state, m_ref, me_motion,
+                                      meshes_only)
+            if d1 + d2 > far_lim or budget < 0.0:
+                ctl_i[C_STATUS] = ST_REBUILD
+                return
         ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
                      b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                      pl_n, fv,

@@ -1,4 +1,4 @@
-"""The rebuild watch (Simulation._watch, kernel_static.watch_violated): candidate lists are
+"""The rebuild watch (Simulation._watch, kernel_static.watch_margin): candidate lists are
 rebuilt only when some pair of bodies, or a body and the walls, may have closed the gap they
 had, measured relative to each other. Changing when lists are rebuilt must not change a single
 bit of the trajectory, only the number of rebuilds; the plain Verlet rule (rebuild_watch=0)
@@ -71,3 +71,32 @@ def test_the_skin_changes_rebuilds_not_the_trajectory():
         out.append((sim.b_pos.copy(), sim.b_omega.copy(), int(sim.ctl_i[L.C_REBUILDS])))
     assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
     assert out[0][2] > out[1][2]
+
+
+def test_the_watch_slack_decides_as_an_every_step_check():
+    """The kernel asks the watch again only when the slack it returned may be used up
+    (kernel_static.watch_margin). A run of one-step calls asks it at every step (each call
+    starts without slack): the rebuilds and the trajectory must be the same."""
+    out = []
+    for one_step in (False, True):
+        sim = Simulation(dt=4e-5, skin=1e-3)
+        for n, p in (((0, 0, 1), (0, 0, 0)), ((1, 0, 0), (-0.3, 0, 0)), ((-1, 0, 0), (0.3, 0, 0)),
+                     ((0, 1, 0), (0, -0.3, 0)), ((0, -1, 0), (0, 0.3, 0))):
+            sim.add_plane(p, n)
+        rng = np.random.default_rng(3)
+        for k in range(12):
+            sim.add_sphere((-0.2 + 0.08 * (k % 6), -0.1 + 0.2 * (k // 6), 0.05 + 0.1 * k),
+                           R, 778.0, material="ball", velocity=tuple(rng.normal(0, 0.5, 3)))
+        sim.set_pair("ball", "wall", "kuwabara_kono", KK, "mindlin", MT)
+        sim.set_pair("ball", "ball", "kuwabara_kono", KK, "mindlin", MT)
+        if one_step:
+            for _ in range(2500):
+                sim.run(steps=1)
+        else:
+            sim.run(steps=2500)
+        out.append((sim.b_pos.copy(), sim.b_omega.copy(), int(sim.ctl_i[L.C_REBUILDS]),
+                    len(sim.contacts()["id"])))
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
+    assert out[0][2] == out[1][2] > 5, (out[0][2], out[1][2])
+    
+    assert out[0][3] > 0  # the balls did touch the floor or each other

@@ -99,12 +99,12 @@ def phases(sim, calls: int) -> dict:
                   s.pl_motion, s.me_motion, s.pl_p, s.pl_n, s.fv, s.f_edges, s.f_verts,
                   s.e_verts, s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg, s.pn, s.pt,
                   s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i, s.live, s.s_pa,
-                  s.s_pb, s.s_kind, s.f_plane, s.f_motion)
+                  s.s_pb, s.s_kind, s.f_plane, s.f_motion, s.s_ft)
 
     def kick():
-        k.gather_kick(0.5 * dt, s.gravity, s.si, s.sf, s.bs_ptr, s.bs_idx, s.bs_sign, s.b_pos,
-                      s.p_pos, s.p_rad, s.b_force, s.b_torque, s.b_mode, s.b_vel, s.b_L,
-                      s.b_omega, s.b_q, s.b_invm, s.b_inertia, s.chunk_i, s.live)
+        k.gather_kick(0.5 * dt, s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign, s.s_ft, s.b_pos,
+                      s.b_force, s.b_torque, s.b_mode, s.b_vel, s.b_L, s.b_omega, s.b_q,
+                      s.b_invm, s.b_inertia, s.chunk_i, s.live)
 
     def rebuild():
         s._rebuild()

@@ -293,26 +293,30 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
-                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live,
-                nt=0):
+def gather_kick(h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos, b_force, b_torque, b_mode,
+                b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live, nt=0):
     """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`;
     ``nt``: threads)."""
     nb = _blocks(nt)
     for g in numba.prange(nb):
-        _gather_kick_chunks(_first(g, nb), _first(g + 1, nb), h, gravity, si, sf,
-                            bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force, b_torque,
-                            b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live)
+        _gather_kick_chunks(_first(g, nb), _first(g + 1, nb), h, gravity, bs_ptr, bs_idx,
+                            bs_sign, s_ft, b_pos, b_force, b_torque, b_mode, b_vel, b_L, b_omega,
+                            b_q, b_invm, b_inertia, chunk_i, live)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
-                        b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
-                        chunk_i, live):
+def _gather_kick_chunks(c0, c1, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos, b_force,
+                        b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i,
+                        live):
     """Per-body sum of its contact forces and torques in a fixed order (no races), then the
     closing half kick of free bodies (v += h (F/m + g), L += h torque; omega from L) and a
-    finiteness check (chunk_i[c, 3]: a non-finite body or -1)."""
-    nb = b_pos.shape[0]
+    finiteness check (chunk_i[c, 3]: a non-finite body or -1).
+
+    The force pass leaves each slot's force on A and the torques it exerts on A and on B about
+    their centres in the compact rows ``s_ft[s] = (F, r_A x F, r_B x -F)`` (zero for slots
+    that do not act), so this pass reads 9 numbers per touching slot and none of the wide
+    slot rows."""
+    nb = b_force.shape[0]
     for c in range(c0, c1):
         lo, hi = _chunk(c, nb)
         bad = -1
@@ -325,26 +329,21 @@ def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_p
             tz = 0.0
             for k in range(bs_ptr[i], bs_ptr[i + 1]):
                 s = bs_idx[k]
-                if live[s] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
-                    g = bs_sign[k]
-                    gx = g * sf[s, FX]
-                    gy = g * sf[s, FY]
-                    gz = g * sf[s, FZ]
-                    if g > 0.0:
-                        p = si[s, A]
-                        r = -p_rad[p]
+                if live[s] == 1:
+                    if bs_sign[k] > 0.0:
+                        fx += s_ft[s, 0]
+                        fy += s_ft[s, 1]
+                        fz += s_ft[s, 2]
+                        tx += s_ft[s, 3]
+                        ty += s_ft[s, 4]
+                        tz += s_ft[s, 5]
                     else:
-                        p = si[s, B]
-                        r = p_rad[p]
-                    rx = p_pos[p, 0] + r * sf[s, NX] - b_pos[i, 0]
-                    ry = p_pos[p, 1] + r * sf[s, NY] - b_pos[i, 1]
-                    rz = p_pos[p, 2] + r * sf[s, NZ] - b_pos[i, 2]
-                    fx += gx
-                    fy += gy
-                    fz += gz
-                    tx += ry * gz - rz * gy
-                    ty += rz * gx - rx * gz
-                    tz += rx * gy - ry * gx
+                        fx -= s_ft[s, 0]
+                        fy -= s_ft[s, 1]
+                        fz -= s_ft[s, 2]
+                        tx += s_ft[s, 6]
+                        ty += s_ft[s, 7]
+                        tz += s_ft[s, 8]
             b_force[i, 0] = fx
             b_force[i, 1] = fy
             b_force[i, 2] = fz

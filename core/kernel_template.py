@@ -262,7 +262,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, nt=0):
+                    chunk_i, live, s_ft, nt=0):
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
     nb = _blocks(nt)
@@ -271,14 +271,15 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
-                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live)
+                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_ft)
 
 
 @numba.njit(cache=True, error_model='numpy')
 def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
-                            pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live):
+                            pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live,
+                            s_ft):
     n = si.shape[0]
     for c in range(c0, c1):
         lo, hi = _chunk(c, n)
@@ -298,6 +299,8 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
             if si[s, VALID] == 0 and si[s, PREV] == 0:
                 continue
             if si[s, VALID] == 0 or si[s, LAW] == 0:
+                for k in range(9):
+                    s_ft[s, k] = 0.0
                 sf[s, FX] = 0.0
                 sf[s, FY] = 0.0
                 sf[s, FZ] = 0.0
@@ -336,6 +339,9 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
             rx = sxa - b_pos[ba, 0]
             ry = sya - b_pos[ba, 1]
             rz = sza - b_pos[ba, 2]
+            rax = rx
+            ray = ry
+            raz = rz
             vx = b_vel[ba, 0] + b_omega[ba, 1] * rz - b_omega[ba, 2] * ry
             vy = b_vel[ba, 1] + b_omega[ba, 2] * rx - b_omega[ba, 0] * rz
             vz = b_vel[ba, 2] + b_omega[ba, 0] * ry - b_omega[ba, 1] * rx
@@ -400,6 +406,21 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
             sf[s, FX] = fx
             sf[s, FY] = fy
             sf[s, FZ] = fz
+            # what gather_kick sums per body: the force on A, its torque about A's centre and
+            # the reaction's torque about B's centre (the lever arms as computed above)
+            s_ft[s, 0] = fx
+            s_ft[s, 1] = fy
+            s_ft[s, 2] = fz
+            s_ft[s, 3] = ray * fz - raz * fy
+            s_ft[s, 4] = raz * fx - rax * fz
+            s_ft[s, 5] = rax * fy - ray * fx
+            if bb >= 0:
+                gx = -fx
+                gy = -fy
+                gz = -fz
+                s_ft[s, 6] = ry * gz - rz * gy
+                s_ft[s, 7] = rz * gx - rx * gz
+                s_ft[s, 8] = rx * gy - ry * gx
             sf[s, FN] = fn
             sf[s, FT] = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
             sf[s, DDOT] = ddot
@@ -490,7 +511,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
             e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion):
+            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, s_ft):
     t = ctl_f[C_T]
     step = ctl_i[C_STEP]
     chunk_f[:, 0] = 0.0
@@ -510,7 +531,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, nt)
+                    chunk_i, live, s_ft, nt)
     worst = 0.0
     ws = -1
     bad = -1
@@ -546,7 +567,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             fv, f_edges, f_verts, e_verts, me_motion,
             si, sf, gptr, act, bs_ptr, bs_idx, bs_sign,
             pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion,
+            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, s_ft,
             b_rot, w_pairs, w_lim, b_wlim, far_lim, meshes_only):
     """Advance until ctl_i[C_TARGET] steps, a rebuild is due, the ledger is full or an error.
 
@@ -562,13 +583,13 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                      pl_n, fv,
                      f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn,
                      pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
-                     s_kind, f_plane, f_motion)
+                     s_kind, f_plane, f_motion, s_ft)
         if not ok:
             ctl_i[C_STATUS] = ST_ERROR
             return
-        gather_kick(0.5 * dt if phase == PHASE_MID else 0.0, gravity, si, sf, bs_ptr, bs_idx,
-                    bs_sign, b_pos, p_pos, p_rad, b_force, b_torque, b_mode, b_vel, b_L,
-                    b_omega, b_q, b_invm, b_inertia, chunk_i, live, nt)
+        gather_kick(0.5 * dt if phase == PHASE_MID else 0.0, gravity, bs_ptr, bs_idx, bs_sign,
+                    s_ft, b_pos, b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm,
+                    b_inertia, chunk_i, live, nt)
         if not _check_bodies(ctl_i, chunk_i):
             ctl_i[C_STATUS] = ST_ERROR
             return
@@ -627,13 +648,12 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                      pl_n, fv,
                      f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn,
                      pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
-                     s_kind, f_plane, f_motion)
+                     s_kind, f_plane, f_motion, s_ft)
         if not ok:
             ctl_i[C_STATUS] = ST_ERROR
             return
-        gather_kick(0.5 * dt, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
-                    b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
-                    chunk_i, live, nt)
+        gather_kick(0.5 * dt, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos, b_force, b_torque,
+                    b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live, nt)
         if not _check_bodies(ctl_i, chunk_i):
             ctl_i[C_STATUS] = ST_ERROR
             return

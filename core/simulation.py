@@ -874,6 +874,9 @@ class Simulation:
         self.s_pb = np.ascontiguousarray(si[:, L.B])
         self.s_kind = si[:, L.KIND].astype(np.int8)
         self.live = (si[:, L.PREV] == 1).astype(np.int8)
+        # force and torques per slot for the gather pass, written by the force pass for every
+        # live slot before it is read (zero for the others)
+        self.s_ft = np.zeros((len(si), 9))
 
     def _hist_width(self) -> int:
         return max([x.history_size for x in self._nlaws] + [0]) + \
@@ -894,7 +897,7 @@ class Simulation:
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
                 self.chunk_i, self.live, self.s_pa, self.s_pb, self.s_kind, self.f_plane,
-                self.f_motion, self.b_rot, self.w_pairs, self.w_lim, self.b_wlim,
+                self.f_motion, self.s_ft, self.b_rot, self.w_pairs, self.w_lim, self.b_wlim,
                 self.watch_reach, self.watch_reach > self.skin and len(self.pl_p) == 0
                 and len(self.me_motion) > 0)
 

@@ -53,7 +53,7 @@ from producedem.core.layout import (
     B,
 )
 from producedem.core.motion import motion_state, to_reference
-from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
+from producedem.core.rigid import cos_sinc, free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 
@@ -358,13 +358,19 @@ def _gather_kick_chunks(c0, c1, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos
             b_L[i, 0] += h * tx
             b_L[i, 1] += h * ty
             b_L[i, 2] += h * tz
-            qw = b_q[i, 0]
-            qx = b_q[i, 1]
-            qy = b_q[i, 2]
-            qz = b_q[i, 3]
-            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
-            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
-                              p2 / b_inertia[i, 2])
+            if b_inertia[i, 0] == b_inertia[i, 1] and b_inertia[i, 0] == b_inertia[i, 2]:
+                ii = 1.0 / b_inertia[i, 0]
+                wx = b_L[i, 0] * ii
+                wy = b_L[i, 1] * ii
+                wz = b_L[i, 2] * ii
+            else:
+                qw = b_q[i, 0]
+                qx = b_q[i, 1]
+                qy = b_q[i, 2]
+                qz = b_q[i, 3]
+                p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
+                wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
+                                  p2 / b_inertia[i, 2])
             b_omega[i, 0] = wx
             b_omega[i, 1] = wy
             b_omega[i, 2] = wz
@@ -428,7 +434,52 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
         for i in range(lo, hi):
             mode = b_mode[i]
             u = 0.0
-            if mode == 0:
+            if mode == 0 and b_inertia[i, 0] == b_inertia[i, 1] \
+                    and b_inertia[i, 0] == b_inertia[i, 2]:
+                # Isotropic body (every sphere): omega = L / I in the world frame, and the free
+                # rotation is one turn about it, applied on the world side of q.
+                im = b_invm[i]
+                vx = b_vel[i, 0] + h * (b_force[i, 0] * im + gravity[0])
+                vy = b_vel[i, 1] + h * (b_force[i, 1] * im + gravity[1])
+                vz = b_vel[i, 2] + h * (b_force[i, 2] * im + gravity[2])
+                lx = b_L[i, 0] + h * b_torque[i, 0]
+                ly = b_L[i, 1] + h * b_torque[i, 1]
+                lz = b_L[i, 2] + h * b_torque[i, 2]
+                x = b_pos[i, 0] + dt * vx
+                y = b_pos[i, 1] + dt * vy
+                z = b_pos[i, 2] + dt * vz
+                b_vel[i, 0] = vx
+                b_vel[i, 1] = vy
+                b_vel[i, 2] = vz
+                b_L[i, 0] = lx
+                b_L[i, 1] = ly
+                b_L[i, 2] = lz
+                b_pos[i, 0] = x
+                b_pos[i, 1] = y
+                b_pos[i, 2] = z
+                u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
+                ii = 1.0 / b_inertia[i, 0]
+                wx = lx * ii
+                wy = ly * ii
+                wz = lz * ii
+                cw, sc = cos_sinc(0.5 * dt * math.sqrt(wx * wx + wy * wy + wz * wz))
+                k = 0.5 * dt * sc
+                qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[i, 0], b_q[i, 1],
+                                      b_q[i, 2], b_q[i, 3])
+                b_q[i, 0] = qw
+                b_q[i, 1] = qx
+                b_q[i, 2] = qy
+                b_q[i, 3] = qz
+                b_omega[i, 0] = wx
+                b_omega[i, 1] = wy
+                b_omega[i, 2] = wz
+                b_vp[i, 0] = vx + h * (b_force[i, 0] * im + gravity[0])
+                b_vp[i, 1] = vy + h * (b_force[i, 1] * im + gravity[1])
+                b_vp[i, 2] = vz + h * (b_force[i, 2] * im + gravity[2])
+                b_wp[i, 0] = (lx + h * b_torque[i, 0]) * ii
+                b_wp[i, 1] = (ly + h * b_torque[i, 1]) * ii
+                b_wp[i, 2] = (lz + h * b_torque[i, 2]) * ii
+            elif mode == 0:
                 for k in range(3):
                     b_vel[i, k] += h * (b_force[i, k] * b_invm[i] + gravity[k])
                     b_L[i, k] += h * b_torque[i, k]
@@ -440,18 +491,9 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
                 qy = b_q[i, 2]
                 qz = b_q[i, 3]
                 p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
-                i0 = b_inertia[i, 0]
-                if i0 == b_inertia[i, 1] and i0 == b_inertia[i, 2]:
-                    # Isotropic body: the free rotation is one turn about the constant omega.
-                    wb = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2) / i0
-                    if wb > 0.0:
-                        half = 0.5 * wb * dt
-                        sh = math.sin(half) / (wb * i0)
-                        qw, qx, qy, qz = qmul(qw, qx, qy, qz, math.cos(half), sh * p0,
-                                              sh * p1, sh * p2)
-                else:
-                    qw, qx, qy, qz, p0, p1, p2 = free_rotation(
-                        qw, qx, qy, qz, p0, p1, p2, i0, b_inertia[i, 1], b_inertia[i, 2], dt)
+                qw, qx, qy, qz, p0, p1, p2 = free_rotation(
+                    qw, qx, qy, qz, p0, p1, p2, b_inertia[i, 0], b_inertia[i, 1],
+                    b_inertia[i, 2], dt)
                 b_q[i, 0] = qw
                 b_q[i, 1] = qx
                 b_q[i, 2] = qy
@@ -503,11 +545,18 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
             qx = b_q[i, 1]
             qy = b_q[i, 2]
             qz = b_q[i, 3]
-            for p in range(b_peb[i], b_peb[i + 1]):
-                x, y, z = qrot(qw, qx, qy, qz, p_off[p, 0], p_off[p, 1], p_off[p, 2])
-                p_pos[p, 0] = b_pos[i, 0] + x
-                p_pos[p, 1] = b_pos[i, 1] + y
-                p_pos[p, 2] = b_pos[i, 2] + z
+            if b_offmax[i] == 0.0:
+                # every pebble at the centre (a sphere): no rotation to apply
+                for p in range(b_peb[i], b_peb[i + 1]):
+                    p_pos[p, 0] = b_pos[i, 0]
+                    p_pos[p, 1] = b_pos[i, 1]
+                    p_pos[p, 2] = b_pos[i, 2]
+            else:
+                for p in range(b_peb[i], b_peb[i + 1]):
+                    x, y, z = qrot(qw, qx, qy, qz, p_off[p, 0], p_off[p, 1], p_off[p, 2])
+                    p_pos[p, 0] = b_pos[i, 0] + x
+                    p_pos[p, 1] = b_pos[i, 1] + y
+                    p_pos[p, 2] = b_pos[i, 2] + z
             dx = b_pos[i, 0] - b_ref_pos[i, 0]
             dy = b_pos[i, 1] - b_ref_pos[i, 1]
             dz = b_pos[i, 2] - b_ref_pos[i, 2]

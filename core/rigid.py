@@ -40,6 +40,19 @@ def qrot_inv(w, x, y, z, vx, vy, vz):
 
 
 @numba.njit(forceinline=True)
+def cos_sinc(x):
+    """``cos(x)`` and ``sin(x) / x`` (1 at 0). Below 0.05 rad, which is every rotation step a
+    DEM time step allows, by their Taylor series to the x^8 term (truncation < 1e-17
+    relative): two libm calls were half the cost of a sphere's drift."""
+    if abs(x) < 0.05:
+        x2 = x * x
+        c = 1.0 - x2 * 0.5 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)))
+        sc = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)))
+        return c, sc
+    return math.cos(x), math.sin(x) / x
+
+
+@numba.njit(forceinline=True)
 def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
     # Exact flow of the split Hamiltonian pi_k^2 / (2 I_k): the body turns by phi about its
     # axis k and the body-frame angular momentum turns by -phi about the same axis.

@@ -119,6 +119,31 @@ def test_free_asymmetric_body_follows_euler_equations():
     assert sim.energies()["kinetic_rotational"] == pytest.approx(e0, rel=1e-5)
 
 
+@pytest.mark.parametrize("spin", [40.0, 9000.0])
+def test_free_sphere_turns_about_its_constant_angular_velocity(spin):
+    """A free sphere keeps omega and turns by |omega| t about it: the orientation against the
+    closed-form quaternion exp(omega t / 2) q0, for a slow spin and for one fast enough (0.09
+    rad per half step) to leave the series branch of rigid.cos_sinc."""
+    dt = 2e-5
+    w = spin * np.array([0.36, -0.48, 0.8])
+    q0 = np.array([math.cos(0.2), 0.0, math.sin(0.2), 0.0])
+    sim = std_pairs(Simulation(gravity=(0, 0, 0), dt=dt))
+    inertia = 0.4 * MASS * R * R
+    sim.add_clump((0, 0, 0), [[0, 0, 0, R]], MASS, [inertia] * 3, R, orientation=q0,
+                  material="ball", angular_velocity=tuple(w))
+    sim.run(steps=3000)
+    t = 3000 * dt
+    half = 0.5 * spin * t
+    axis = w / spin
+    r = np.array([math.cos(half), *(math.sin(half) * axis)])
+    w_, x_, y_, z_ = r
+    ref = np.array([[w_, -x_, -y_, -z_], [x_, w_, -z_, y_], [y_, z_, w_, -x_],
+                    [z_, -y_, x_, w_]]) @ q0
+    assert np.allclose(sim.angular_velocities[0], w, rtol=1e-14, atol=0)
+    # rounding accumulates over the steps' products: ~1e-16 per step
+    assert np.allclose(sim.orientations[0], ref, atol=3000 * 4e-16)
+
+
 def _disc_clump(r=0.01, spacing=0.018):
     """Seven pebbles in a hexagon in the body x-y plane: a flat body, disc normal = body z."""
     pts = [[0.0, 0.0, 0.0]] + [[spacing * math.cos(a), spacing * math.sin(a), 0.0]

@@ -462,7 +462,7 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
                 wx = lx * ii
                 wy = ly * ii
                 wz = lz * ii
-                cw, sc = cos_sinc(0.5 * dt * math.sqrt(wx * wx + wy * wy + wz * wz))
+                cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
                 k = 0.5 * dt * sc
                 qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[i, 0], b_q[i, 1],
                                       b_q[i, 2], b_q[i, 3])

@@ -40,15 +40,14 @@ def qrot_inv(w, x, y, z, vx, vy, vz):
 
 
 @numba.njit(forceinline=True)
-def cos_sinc(x):
-    """``cos(x)`` and ``sin(x) / x`` (1 at 0). Below 0.05 rad, which is every rotation step a
-    DEM time step allows, by their Taylor series to the x^8 term (truncation < 1e-17
-    relative): two libm calls were half the cost of a sphere's drift."""
-    if abs(x) < 0.05:
-        x2 = x * x
-        c = 1.0 - x2 * 0.5 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)))
-        sc = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)))
-        return c, sc
+def cos_sinc(x2):
+    """``cos(x)`` and ``sin(x) / x`` (1 at 0) from ``x2 = x * x``. Below x = 0.002 rad (a turn
+    of 0.004 rad per step: 200 rad/s at dt = 2e-5 s) by their Taylor series to the x^4 term
+    (the next terms are below 1e-19): the sqrt and two libm calls were half of a sphere's
+    drift."""
+    if x2 < 4e-6:
+        return 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0)), 1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0))
+    x = math.sqrt(x2)
     return math.cos(x), math.sin(x) / x
 
 

@@ -59,7 +59,8 @@ def _locate(fn: Callable, what: str) -> tuple[str, str]:
 
 
 def _dispatch(fname: str, args: str, calls: Sequence[str], default: str) -> str:
-    lines = ["@numba.njit(forceinline=True, error_model='numpy')", f"def {fname}(which, {args}):"]
+    lines = ["@numba.njit(forceinline=True, error_model='numpy', _nrt=False)",
+             f"def {fname}(which, {args}):"]
     for i, c in enumerate(calls):
         lines.append(f"    if which == {i}:")
         lines.append(f"        return {c}({args})")

@@ -91,7 +91,7 @@ def _first(g, nb):
     return numba.uint64((numba.int64(g) * NCHUNK) // nb)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
     """Overlap, normal (B -> A) and contact point of slot s at the current positions.
@@ -181,7 +181,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     return delta / rmin
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
 def _start_contact(s, si, sf, t, step):
     # Stable, unique and independent of thread scheduling: creation step and slot.
     si[s, CID] = step * 16777216 + s
@@ -193,7 +193,7 @@ def _start_contact(s, si, sf, t, step):
         sf[s, k] = 0.0
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
 def _end_contact(s, si):
     si[s, CID] = -1
     si[s, LAW] = 0
@@ -215,7 +215,7 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
                                   f_motion)
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", _nrt=False)
 def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                               f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
                               s_kind, f_plane, f_motion):
@@ -261,7 +261,7 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         chunk_i[c, 0] = ws
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
 def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     """Edge/vertex contact already represented by a face/edge contact of the same pebble
     (``idx[:nl]``: the group's live slots, the only ones that can touch)."""

@@ -33,7 +33,7 @@ from producedem.core.kernel_static import (_blocks, _check_bodies, _chunk, _end_
 REASSIGN_MARGIN = 0.05
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', _nrt=False)
 def _covers(l, k, red, cp, act, pp):
     """Whether acting contact ``l`` alone would suppress contact ``k`` (the strategy asked with
     the one-slot range ``l:l+1``)."""
@@ -44,7 +44,7 @@ def _covers(l, k, red, cp, act, pp):
     return not free
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', _nrt=False)
 def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
     """Whether some touching suppressed contact is no longer covered by an acting contact at
     least about as deep (REASSIGN_MARGIN) that would suppress it: then the group's acting set
@@ -66,7 +66,7 @@ def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
     return False
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', _nrt=False)
 def _swap_identity(g, l, si, sf):
     """Swap contact identity and history between slots ``g`` and ``l`` (same body pair): id,
     ledger rows, first-touch speed, creation time, law history and last step's tangential
@@ -85,7 +85,7 @@ def _swap_identity(g, l, si, sf):
         sf[l, col] = v
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', _nrt=False)
 def _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1):
     """Choose the group's acting contacts again, deepest first, and hand each new acting
     contact the identity of the nearest former acting contact that would suppress it.
@@ -238,7 +238,7 @@ def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts
                     _end_contact(s, si)
 
 
-@numba.njit(forceinline=True, error_model='numpy')
+@numba.njit(forceinline=True, error_model='numpy', _nrt=False)
 def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
     if fn > l_f[row, L_PF]:
         l_f[row, L_PF] = fn
@@ -274,7 +274,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                                 dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_ft)
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', _nrt=False)
 def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,

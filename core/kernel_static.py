@@ -91,6 +91,38 @@ def _first(g, nb):
     return numba.uint64((numba.int64(g) * NCHUNK) // nb)
 
 
+#: Cost of a touching slot in the geometry and force passes relative to a candidate that is
+#: only rejected (measured on 2000 settling spheres: ~40 ns against ~2 ns per slot).
+LIVE_COST = 20
+
+
+@numba.njit(forceinline=True, error_model="numpy")
+def _balanced(nb, n, chunk_i):
+    """Chunk bounds of ``nb`` blocks of about equal work for the slot passes, from the
+    touching slots each chunk had at the last force pass (``chunk_i[c, 4]``): touching slots
+    gather where the bodies have landed, and equal slot ranges left one thread with most of
+    the work. Block ``g`` runs chunks ``out[g]:out[g+1]`` (uint64, see :func:`_first`)."""
+    out = np.empty(nb + 1, dtype=np.uint64)
+    total = 0
+    for c in range(NCHUNK):
+        lo, hi = _chunk(c, n)
+        total += hi - lo + LIVE_COST * chunk_i[c, 4]
+    out[0] = 0
+    g = 1
+    acc = 0
+    for c in range(NCHUNK):
+        lo, hi = _chunk(c, n)
+        acc += hi - lo + LIVE_COST * chunk_i[c, 4]
+        while g < nb and acc * nb >= g * total:
+            out[g] = c + 1
+            g += 1
+    while g < nb:
+        out[g] = NCHUNK
+        g += 1
+    out[nb] = NCHUNK
+    return out
+
+
 @numba.njit(forceinline=True, error_model="numpy", _nrt=False)
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
@@ -208,8 +240,9 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
     """All chunks, in parallel, through :func:`_contacts_geometry_chunks` (see :data:`NCALL`;
     ``nt``: threads)."""
     nb = _blocks(nt)
+    blk = _balanced(nb, si.shape[0], chunk_i)
     for g in numba.prange(nb):
-        _contacts_geometry_chunks(_first(g, nb), _first(g + 1, nb), si, sf, p_pos,
+        _contacts_geometry_chunks(blk[g], blk[g + 1], si, sf, p_pos,
                                   p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
                                   m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane,
                                   f_motion)

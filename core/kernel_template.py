@@ -22,7 +22,7 @@ from producedem.core.motion import motion_state
 from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
-from producedem.core.kernel_static import (_blocks, _check_bodies, _chunk, _end_contact,
+from producedem.core.kernel_static import (_balanced, _blocks, _check_bodies, _chunk, _end_contact,
     _facet_rejected, _first, _start_contact, contacts_geometry, drift, gather_kick,
     update_walls, wall_displacement, watch_margin)
 
@@ -266,8 +266,9 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
     nb = _blocks(nt)
+    blk = _balanced(nb, si.shape[0], chunk_i)
     for g in numba.prange(nb):
-        _contacts_forces_chunks(_first(g, nb), _first(g + 1, nb), grouped, damage,
+        _contacts_forces_chunks(blk[g], blk[g + 1], grouped, damage,
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
@@ -285,6 +286,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         lo, hi = _chunk(c, n)
         bad = -1
         need = 0
+        nlive = 0
         for s in range(lo, hi):
             if live[s] == 0:
                 continue  # was and is separated: its force columns are already zero
@@ -296,6 +298,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                 elif si[s, VALID] == 0 and si[s, PREV] == 1:
                     _end_contact(s, si)
             live[s] = si[s, VALID]  # what PREV becomes: live at the next step
+            nlive += live[s]
             if si[s, VALID] == 0 and si[s, PREV] == 0:
                 continue
             if si[s, VALID] == 0 or si[s, LAW] == 0:
@@ -458,6 +461,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                                         dmg_par, l_f)
         chunk_i[c, 1] = bad
         chunk_i[c, 2] = need
+        chunk_i[c, 4] = nlive
 
 
 @numba.njit(cache=True, error_model='numpy')

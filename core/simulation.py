@@ -517,7 +517,7 @@ class Simulation:
         self.l_i = np.full((self._ledger_cap0, L.LI), -1, dtype=np.int64)
         self.l_f = np.zeros((self._ledger_cap0, L.LF))
         self.chunk_f = np.zeros((L.NCHUNK, 4))
-        self.chunk_i = np.zeros((L.NCHUNK, 4), dtype=np.int64)
+        self.chunk_i = np.zeros((L.NCHUNK, 5), dtype=np.int64)
         # Rebuild watch (see _watch): how far beyond the skin body gaps are tracked.
         self.b_rot = np.zeros(self.nb)
         self.watch_reach = (max(4.0 * self.skin, 0.5 * float(self.b_rb.max()))

@@ -88,10 +88,11 @@ def phases(sim, calls: int) -> dict:
     dt = s.dt
 
     def drift():
-        k.drift(dt, 0.5 * dt, s.gravity, s.b_invm, s.b_force, s.b_torque, s.b_mode, s.b_motion,
-                s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega, s.b_vp, s.b_wp, s.b_inertia,
-                s.b_pos0, s.b_q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off,
-                s.p_pos, s.m_state, s.chunk_f, s.b_rot)
+        k.bodies(False, 0.0, True, dt, 0.5 * dt, s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign,
+                 s.s_ft, s.live, s.b_invm, s.b_force, s.b_torque, s.b_mode, s.b_motion, s.b_pos,
+                 s.b_vel, s.b_q, s.b_L, s.b_omega, s.b_vp, s.b_wp, s.b_inertia, s.b_pos0,
+                 s.b_q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off, s.p_pos,
+                 s.m_state, s.chunk_f, s.chunk_i, s.b_rot)
 
     def forces():
         k._forces(s.ctl_i, s.ctl_f, dt, s.si, s.sf, s.gptr, s.act, s.p_pos, s.p_rad, s.b_pos,
@@ -102,9 +103,11 @@ def phases(sim, calls: int) -> dict:
                   s.s_pb, s.s_kind, s.f_plane, s.f_motion, s.s_ft)
 
     def kick():
-        k.gather_kick(0.5 * dt, s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign, s.s_ft, s.b_pos,
-                      s.b_force, s.b_torque, s.b_mode, s.b_vel, s.b_L, s.b_omega, s.b_q,
-                      s.b_invm, s.b_inertia, s.chunk_i, s.live)
+        k.bodies(True, 0.5 * dt, False, dt, 0.5 * dt, s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign,
+                 s.s_ft, s.live, s.b_invm, s.b_force, s.b_torque, s.b_mode, s.b_motion, s.b_pos,
+                 s.b_vel, s.b_q, s.b_L, s.b_omega, s.b_vp, s.b_wp, s.b_inertia, s.b_pos0,
+                 s.b_q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off, s.p_pos,
+                 s.m_state, s.chunk_f, s.chunk_i, s.b_rot)
 
     def rebuild():
         s._rebuild()

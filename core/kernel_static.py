@@ -325,95 +325,6 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     return False
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
-def gather_kick(h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos, b_force, b_torque, b_mode,
-                b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live, nt=0):
-    """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`;
-    ``nt``: threads)."""
-    nb = _blocks(nt)
-    for g in numba.prange(nb):
-        _gather_kick_chunks(_first(g, nb), _first(g + 1, nb), h, gravity, bs_ptr, bs_idx,
-                            bs_sign, s_ft, b_pos, b_force, b_torque, b_mode, b_vel, b_L, b_omega,
-                            b_q, b_invm, b_inertia, chunk_i, live)
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _gather_kick_chunks(c0, c1, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos, b_force,
-                        b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i,
-                        live):
-    """Per-body sum of its contact forces and torques in a fixed order (no races), then the
-    closing half kick of free bodies (v += h (F/m + g), L += h torque; omega from L) and a
-    finiteness check (chunk_i[c, 3]: a non-finite body or -1).
-
-    The force pass leaves each slot's force on A and the torques it exerts on A and on B about
-    their centres in the compact rows ``s_ft[s] = (F, r_A x F, r_B x -F)`` (zero for slots
-    that do not act), so this pass reads 9 numbers per touching slot and none of the wide
-    slot rows."""
-    nb = b_force.shape[0]
-    for c in range(c0, c1):
-        lo, hi = _chunk(c, nb)
-        bad = -1
-        for i in range(lo, hi):
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            tx = 0.0
-            ty = 0.0
-            tz = 0.0
-            for k in range(bs_ptr[i], bs_ptr[i + 1]):
-                s = bs_idx[k]
-                if live[s] == 1:
-                    if bs_sign[k] > 0.0:
-                        fx += s_ft[s, 0]
-                        fy += s_ft[s, 1]
-                        fz += s_ft[s, 2]
-                        tx += s_ft[s, 3]
-                        ty += s_ft[s, 4]
-                        tz += s_ft[s, 5]
-                    else:
-                        fx -= s_ft[s, 0]
-                        fy -= s_ft[s, 1]
-                        fz -= s_ft[s, 2]
-                        tx += s_ft[s, 6]
-                        ty += s_ft[s, 7]
-                        tz += s_ft[s, 8]
-            b_force[i, 0] = fx
-            b_force[i, 1] = fy
-            b_force[i, 2] = fz
-            b_torque[i, 0] = tx
-            b_torque[i, 1] = ty
-            b_torque[i, 2] = tz
-            if b_mode[i] != 0:
-                continue
-            b_vel[i, 0] += h * (fx * b_invm[i] + gravity[0])
-            b_vel[i, 1] += h * (fy * b_invm[i] + gravity[1])
-            b_vel[i, 2] += h * (fz * b_invm[i] + gravity[2])
-            b_L[i, 0] += h * tx
-            b_L[i, 1] += h * ty
-            b_L[i, 2] += h * tz
-            if b_inertia[i, 0] == b_inertia[i, 1] and b_inertia[i, 0] == b_inertia[i, 2]:
-                ii = 1.0 / b_inertia[i, 0]
-                wx = b_L[i, 0] * ii
-                wy = b_L[i, 1] * ii
-                wz = b_L[i, 2] * ii
-            else:
-                qw = b_q[i, 0]
-                qx = b_q[i, 1]
-                qy = b_q[i, 2]
-                qz = b_q[i, 3]
-                p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
-                wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
-                                  p2 / b_inertia[i, 2])
-            b_omega[i, 0] = wx
-            b_omega[i, 1] = wy
-            b_omega[i, 2] = wz
-            if not (math.isfinite(b_vel[i, 0] + b_vel[i, 1] + b_vel[i, 2])
-                    and math.isfinite(b_pos[i, 0] + b_pos[i, 1] + b_pos[i, 2])
-                    and math.isfinite(wx + wy + wz)):
-                bad = i
-        chunk_i[c, 3] = bad
-
-
 @numba.njit(cache=True, error_model="numpy")
 def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n):
     for m in range(m_kind.shape[0]):
@@ -432,39 +343,123 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
-          b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax,
-          p_off, p_pos, m_state, chunk_f, b_rot, nt=0):
-    """All chunks, in parallel, through :func:`_drift_chunks` (see :data:`NCALL`;
-    ``nt``: threads)."""
+def bodies(gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm,
+           b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp,
+           b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state,
+           chunk_f, chunk_i, b_rot, nt=0):
+    """The per-body pass, all chunks in parallel through :func:`_bodies_chunks` (see
+    :data:`NCALL`; ``nt``: threads)."""
     nb = _blocks(nt)
     for g in numba.prange(nb):
-        _drift_chunks(_first(g, nb), _first(g + 1, nb), dt, h, gravity, b_invm,
-                      b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp,
-                      b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off,
-                      p_pos, m_state, chunk_f, b_rot)
+        _bodies_chunks(_first(g, nb), _first(g + 1, nb), gather, hc, drift, dt, h, gravity,
+                       bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm, b_force, b_torque, b_mode,
+                       b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0,
+                       b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f,
+                       chunk_i, b_rot)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos,
-                  b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
-                  b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, b_rot):
-    """Opening half kick (h) and drift (dt) of free bodies (velocity, rotation splitting),
-    kinematic bodies to their prescribed pose; place pebbles; record the largest two pebble
-    displacements per chunk since the last rebuild in chunk_f[c, 1] and chunk_f[c, 2], and
-    each body's rotational part of it (farthest pebble offset x angle turned) [m] in
-    ``b_rot``, and in chunk_f[c, 3] the largest displacement of a body in this step (its
-    translation plus the change of its rotational part: :func:`watch_margin`'s budget).
-    ``b_vp``/``b_wp`` get the velocities predicted at the end of the step (half-step velocity
-    + h * old acceleration) for velocity-dependent (damping) forces, which makes them second
-    order."""
+def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft,
+                   live, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
+                   b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
+                   b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot):
+    """Per body, the end of one step and the start of the next, in one sweep over the body
+    arrays (each half is optional):
+
+    ``gather``: the sum of its contact forces and torques in a fixed order (no races), then the
+    closing half kick ``hc`` of free bodies (v += hc (F/m + g), L += hc torque) and a
+    finiteness check (chunk_i[c, 3]: a non-finite body or -1). The force pass leaves each
+    slot's force on A and the torques it exerts on A and on B about their centres in the
+    compact rows ``s_ft[s] = (F, r_A x F, r_B x -F)`` (zero for slots that do not act), so
+    this reads 9 numbers per touching slot and none of the wide slot rows.
+
+    ``drift``: the opening half kick (h) with those forces and the drift (dt) of free bodies
+    (velocity, rotation splitting), kinematic bodies to their prescribed pose; place pebbles;
+    record the largest two pebble displacements per chunk since the last rebuild in
+    chunk_f[c, 1] and chunk_f[c, 2], and each body's rotational part of it (farthest pebble
+    offset x angle turned) [m] in ``b_rot``, and in chunk_f[c, 3] the largest displacement of
+    a body in this step (its translation plus the change of its rotational part:
+    :func:`watch_margin`'s budget). ``b_vp``/``b_wp`` get the velocities predicted at the end
+    of the step (half-step velocity + h * old acceleration) for velocity-dependent (damping)
+    forces, which makes them second order.
+
+    The closing and the next opening kick stay two additions each, so fusing them changes no
+    bit; omega after the closing kick is only computed when no drift follows (the drift
+    computes it from the new L)."""
     nb = b_pos.shape[0]
     for c in range(c0, c1):
         lo, hi = _chunk(c, nb)
         worst = 0.0
         second = 0.0
         umax = 0.0
+        bad = -1
         for i in range(lo, hi):
+            if gather:
+                fx = 0.0
+                fy = 0.0
+                fz = 0.0
+                tx = 0.0
+                ty = 0.0
+                tz = 0.0
+                for k in range(bs_ptr[i], bs_ptr[i + 1]):
+                    s = bs_idx[k]
+                    if live[s] == 1:
+                        if bs_sign[k] > 0.0:
+                            fx += s_ft[s, 0]
+                            fy += s_ft[s, 1]
+                            fz += s_ft[s, 2]
+                            tx += s_ft[s, 3]
+                            ty += s_ft[s, 4]
+                            tz += s_ft[s, 5]
+                        else:
+                            fx -= s_ft[s, 0]
+                            fy -= s_ft[s, 1]
+                            fz -= s_ft[s, 2]
+                            tx += s_ft[s, 6]
+                            ty += s_ft[s, 7]
+                            tz += s_ft[s, 8]
+                b_force[i, 0] = fx
+                b_force[i, 1] = fy
+                b_force[i, 2] = fz
+                b_torque[i, 0] = tx
+                b_torque[i, 1] = ty
+                b_torque[i, 2] = tz
+                if b_mode[i] == 0:
+                    b_vel[i, 0] += hc * (fx * b_invm[i] + gravity[0])
+                    b_vel[i, 1] += hc * (fy * b_invm[i] + gravity[1])
+                    b_vel[i, 2] += hc * (fz * b_invm[i] + gravity[2])
+                    b_L[i, 0] += hc * tx
+                    b_L[i, 1] += hc * ty
+                    b_L[i, 2] += hc * tz
+                    # (omega is finite when L is: a finite check of L stands for it)
+                    wx = b_L[i, 0]
+                    wy = b_L[i, 1]
+                    wz = b_L[i, 2]
+                    if not drift:
+                        if b_inertia[i, 0] == b_inertia[i, 1] \
+                                and b_inertia[i, 0] == b_inertia[i, 2]:
+                            ii = 1.0 / b_inertia[i, 0]
+                            wx = b_L[i, 0] * ii
+                            wy = b_L[i, 1] * ii
+                            wz = b_L[i, 2] * ii
+                        else:
+                            qw = b_q[i, 0]
+                            qx = b_q[i, 1]
+                            qy = b_q[i, 2]
+                            qz = b_q[i, 3]
+                            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1],
+                                                  b_L[i, 2])
+                            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0],
+                                              p1 / b_inertia[i, 1], p2 / b_inertia[i, 2])
+                        b_omega[i, 0] = wx
+                        b_omega[i, 1] = wy
+                        b_omega[i, 2] = wz
+                    if not (math.isfinite(b_vel[i, 0] + b_vel[i, 1] + b_vel[i, 2])
+                            and math.isfinite(b_pos[i, 0] + b_pos[i, 1] + b_pos[i, 2])
+                            and math.isfinite(wx + wy + wz)):
+                        bad = i
+            if not drift:
+                continue
             mode = b_mode[i]
             u = 0.0
             if mode == 0 and b_inertia[i, 0] == b_inertia[i, 1] \
@@ -610,9 +605,12 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
                 worst = disp
             elif disp > second:
                 second = disp
-        chunk_f[c, 1] = worst
-        chunk_f[c, 2] = second
-        chunk_f[c, 3] = umax
+        if gather:
+            chunk_i[c, 3] = bad
+        if drift:
+            chunk_f[c, 1] = worst
+            chunk_f[c, 2] = second
+            chunk_f[c, 3] = umax
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -700,7 +698,7 @@ def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall
 
 @numba.njit(cache=True, error_model="numpy")
 def _check_bodies(ctl_i, chunk_i):
-    """False (and the error recorded) when gather_kick found a non-finite body."""
+    """False (and the error recorded) when the body pass found a non-finite body."""
     for c in range(NCHUNK):
         if chunk_i[c, 3] >= 0:
             ctl_i[C_ERR_CODE] = ERR_NONFINITE

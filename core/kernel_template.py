@@ -23,7 +23,7 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.kernel_static import (_balanced, _blocks, _check_bodies, _chunk, _end_contact,
-    _facet_rejected, _first, _start_contact, contacts_geometry, drift, gather_kick,
+    _facet_rejected, _first, _start_contact, bodies, contacts_geometry,
     update_walls, wall_displacement, watch_margin)
 
 
@@ -409,7 +409,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
             sf[s, FX] = fx
             sf[s, FY] = fy
             sf[s, FZ] = fz
-            # what gather_kick sums per body: the force on A, its torque about A's centre and
+            # what the body pass sums per body: the force on A, its torque about A's centre and
             # the reaction's torque about B's centre (the lever arms as computed above)
             s_ft[s, 0] = fx
             s_ft[s, 1] = fy
@@ -576,11 +576,18 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
     """Advance until ctl_i[C_TARGET] steps, a rebuild is due, the ledger is full or an error.
 
     Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Returns nothing; the status is
-    in ctl_i[C_STATUS] and the phase (where to resume) in ctl_i[C_PHASE].
+    in ctl_i[C_STATUS] and the phase (where to resume) in ctl_i[C_PHASE]. Between two steps
+    the closing kick of one and the opening kick and drift of the next are one sweep over the
+    bodies (``bodies``); the step is counted, and the ledger given its rows, before it.
     """
     ctl_i[C_STATUS] = ST_DONE
     phase = ctl_i[C_PHASE]
     nt = ctl_i[C_FLAGS] // FLAG_THREADS
+    damage = (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0
+    # The closing kick still due after a force pass (its h), -1.0 when none is; ``counted``:
+    # whether that force pass ended a step (the first one of a run only starts it).
+    kick = -1.0
+    counted = False
     if phase == PHASE_START or phase == PHASE_MID:
         ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
                      b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
@@ -591,16 +598,10 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
         if not ok:
             ctl_i[C_STATUS] = ST_ERROR
             return
-        gather_kick(0.5 * dt if phase == PHASE_MID else 0.0, gravity, bs_ptr, bs_idx, bs_sign,
-                    s_ft, b_pos, b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm,
-                    b_inertia, chunk_i, live, nt)
-        if not _check_bodies(ctl_i, chunk_i):
-            ctl_i[C_STATUS] = ST_ERROR
-            return
-        if phase == PHASE_MID:
-            ctl_i[C_STEP] += 1
-        ctl_i[C_PHASE] = PHASE_DONE
-    if (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0 and _needs_rows(chunk_i):
+        kick = 0.5 * dt if phase == PHASE_MID else 0.0
+        counted = phase == PHASE_MID
+    elif damage and _needs_rows(chunk_i):
+        # resumed after the ledger was grown: its rows first
         if not ledger_alloc(si, sf, ctl_f[C_T], b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i,
                             l_f, ctl_i):
             ctl_i[C_STATUS] = ST_GROW
@@ -609,16 +610,41 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
     # What is left of the watch's slack since it was last computed (watch_margin): while it
     # lasts, the watch would say "not stale" and is not asked. Negative: ask.
     budget = -1.0
-    while ctl_i[C_STEP] < ctl_i[C_TARGET]:
-        ctl_f[C_T] += dt
-        update_walls(ctl_f[C_T], m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
+    while True:
+        grow = False
+        if kick >= 0.0:
+            # forces of the step are known: the ledger's rows (at the contact's time and pose)
+            if damage and _needs_rows(chunk_i):
+                grow = not ledger_alloc(si, sf, ctl_f[C_T], b_pos, b_q, pair_dmg, dmg_par,
+                                        dmg_thr, l_i, l_f, ctl_i)
+            go_on = not grow and ctl_i[C_STEP] + (1 if counted else 0) < ctl_i[C_TARGET]
+        else:
+            go_on = ctl_i[C_STEP] < ctl_i[C_TARGET]
+            if not go_on:
+                return
         wd_old = wall_disp
-        if m_kind.shape[0] > 0:
-            wall_disp = wall_displacement(m_state, m_ref, m_extent)
-        drift(dt, 0.5 * dt, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel,
-              b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
-              b_ref_q, b_offmax,
-              p_off, p_pos, m_state, chunk_f, b_rot, nt)
+        if go_on:
+            ctl_f[C_T] += dt
+            update_walls(ctl_f[C_T], m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p,
+                         pl_n)
+            if m_kind.shape[0] > 0:
+                wall_disp = wall_displacement(m_state, m_ref, m_extent)
+        bodies(kick >= 0.0, kick, go_on, dt, 0.5 * dt, gravity, bs_ptr, bs_idx, bs_sign, s_ft,
+               live, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
+               b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
+               b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot, nt)
+        if kick >= 0.0:
+            if not _check_bodies(ctl_i, chunk_i):
+                ctl_i[C_STATUS] = ST_ERROR
+                return
+            if counted:
+                ctl_i[C_STEP] += 1
+            ctl_i[C_PHASE] = PHASE_DONE
+        if grow:
+            ctl_i[C_STATUS] = ST_GROW
+            return
+        if not go_on:
+            return
         # Two bodies can have closed the gap between them only if their displacements sum
         # past it. Below the skin nothing can be stale; above it, the watched pairs and the
         # body-wall gaps of the last rebuild decide (a fruit in free flight, far from all
@@ -656,16 +682,6 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
         if not ok:
             ctl_i[C_STATUS] = ST_ERROR
             return
-        gather_kick(0.5 * dt, gravity, bs_ptr, bs_idx, bs_sign, s_ft, b_pos, b_force, b_torque,
-                    b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live, nt)
-        if not _check_bodies(ctl_i, chunk_i):
-            ctl_i[C_STATUS] = ST_ERROR
-            return
-        ctl_i[C_STEP] += 1
-        ctl_i[C_PHASE] = PHASE_DONE
-        if (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0 and _needs_rows(chunk_i):
-            if not ledger_alloc(si, sf, ctl_f[C_T], b_pos, b_q, pair_dmg, dmg_par, dmg_thr,
-                                l_i, l_f, ctl_i):
-                ctl_i[C_STATUS] = ST_GROW
-                return
+        kick = 0.5 * dt
+        counted = True
 '''

@@ -128,9 +128,10 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
               m_state):
     """Overlap, normal (B -> A) and contact point of slot s at the current positions.
 
-    Returns the overlap relative to the smaller volume-equivalent body radius of the pair (the
-    R of R*): a clump's small surface pebbles may sink deeper than their own radius in a
-    legitimate soft-fruit impact, a body may not sink a fifth of its size.
+    Returns the overlap [m] and the smaller volume-equivalent body radius of the pair (the R of
+    R*), the size the overlap is judged against: a clump's small surface pebbles may sink
+    deeper than their own radius in a legitimate soft-fruit impact, a body may not sink a
+    fifth of its size. (0, 1) when separated.
     """
     kind = si[s, KIND]
     pa = si[s, A]
@@ -157,9 +158,10 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
             d = math.sqrt(d2)
             delta = lim - d
             if d > 0.0:
-                nx = dx / d
-                ny = dy / d
-                nz = dz / d
+                inv = 1.0 / d
+                nx = dx * inv
+                ny = dy * inv
+                nz = dz * inv
     elif kind == 1:
         w = si[s, B]
         nx = pl_n[w, 0]
@@ -197,7 +199,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
         si[s, VALID] = 0
         if si[s, PREV] == 1:
             sf[s, DELTA] = 0.0
-        return 0.0
+        return 0.0, 1.0
     si[s, TOUCH] = 1
     si[s, VALID] = 1
     h = ra - 0.5 * delta
@@ -210,7 +212,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     sf[s, DELTA] = delta
     si[s, FEAT] = feat
     si[s, FEAT_ID] = fid
-    return delta / rmin
+    return delta, rmin
 
 
 @numba.njit(forceinline=True, error_model="numpy", _nrt=False)
@@ -283,13 +285,13 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
                 d = f_plane[f, 0] * lx + f_plane[f, 1] * ly + f_plane[f, 2] * lz - f_plane[f, 3]
                 if abs(d) >= p_rad[pa]:
                     continue
-            r = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
-                          me_motion, m_state)
+            delta, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
+                                    f_verts, me_motion, m_state)
             if si[s, VALID] == 1:
                 live[s] = 1
-            if r > worst:
-                worst = r
-                ws = s
+                if delta > worst * rmin:  # (the division only for a new worst)
+                    worst = delta / rmin
+                    ws = s
         chunk_f[c, 0] = worst
         chunk_i[c, 0] = ws
 

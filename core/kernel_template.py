@@ -9,7 +9,7 @@ follows. Which passes run (clumps/meshes, damage ledger) is decided at run time 
 
 BODY = r'''
 from producedem.core.layout import (A, B, BODY_A, BODY_B, CID, CPX, CPY, CPZ, DDOT, DELTA,
-    DISS_N, DISS_T, E_EL, FACET, FEAT, FEAT_ID, FN, FT, FX, FY, FZ, KIND, LAW, NEW, NX, NY, NZ,
+    DISS_N, DISS_T, E_EL, FACET, FEAT, FEAT_ID, FN, FX, FY, FZ, KIND, LAW, NEW, NX, NY, NZ,
     PAIR, PLANE, PREV, ROW_A, ROW_B, T_CREATED, TOUCH, V_IMPACT, VALID, WALL, NCHUNK, TX, TY,
     TZ, E_T, DISS_SLIP, P_N,
     L_CID, L_BODY, L_KIND, L_SET, L_GX, L_GY, L_GZ, L_LX, L_LY, L_LZ, L_PF, L_TIME, L_BV, L_BA,
@@ -308,7 +308,6 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                 sf[s, FY] = 0.0
                 sf[s, FZ] = 0.0
                 sf[s, FN] = 0.0
-                sf[s, FT] = 0.0
                 sf[s, TX] = 0.0
                 sf[s, TY] = 0.0
                 sf[s, TZ] = 0.0
@@ -363,7 +362,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                 ux -= b_vp[bb, 0] + b_wp[bb, 1] * rz - b_wp[bb, 2] * ry
                 uy -= b_vp[bb, 1] + b_wp[bb, 2] * rx - b_wp[bb, 0] * rz
                 uz -= b_vp[bb, 2] + b_wp[bb, 0] * ry - b_wp[bb, 1] * rx
-                reff = 1.0 / (1.0 / b_req[ba] + 1.0 / b_req[bb])
+                reff = b_req[ba] * b_req[bb] / (b_req[ba] + b_req[bb])
                 meff = 1.0 / (b_invm[ba] + b_invm[bb])
             else:
                 if si[s, KIND] == PLANE:
@@ -425,7 +424,6 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                 s_ft[s, 7] = rz * gx - rx * gz
                 s_ft[s, 8] = rx * gy - ry * gx
             sf[s, FN] = fn
-            sf[s, FT] = math.sqrt(ftx * ftx + fty * fty + ftz * ftz)
             sf[s, DDOT] = ddot
             e_t = _tang_energy(lt, delta, fn, reff, ptr_, ht)
             sf[s, E_EL] = _normal_energy(ln, delta, reff, pnr, hn) + e_t

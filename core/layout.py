@@ -21,6 +21,8 @@ NI = 18
 NX, NY, NZ, CPX, CPY, CPZ, DELTA, FX, FY, FZ, FN, V_IMPACT, T_CREATED, E_EL, DISS_N, DISS_T, \
     DDOT, FT, TX, TY, TZ, E_T, DISS_SLIP, P_N = range(24)
 NF_BASE = 24
+# FT is not written (the tangential force is (TX, TY, TZ)); kept so the columns after it and
+# checkpoints keep their places.
 
 # ledger columns
 L_CID, L_BODY, L_KIND, L_SET = range(4)

@@ -586,19 +586,10 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
     # whether that force pass ended a step (the first one of a run only starts it).
     kick = -1.0
     counted = False
-    if phase == PHASE_START or phase == PHASE_MID:
-        ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
-                     b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
-                     pl_n, fv,
-                     f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn,
-                     pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
-                     s_kind, f_plane, f_motion, s_ft)
-        if not ok:
-            ctl_i[C_STATUS] = ST_ERROR
-            return
-        kick = 0.5 * dt if phase == PHASE_MID else 0.0
-        counted = phase == PHASE_MID
-    elif damage and _needs_rows(chunk_i):
+    # Forces are due at entry unless the last call ended with a complete step; after that,
+    # after every drift.
+    forces_due = phase == PHASE_START or phase == PHASE_MID
+    if not forces_due and damage and _needs_rows(chunk_i):
         # resumed after the ledger was grown: its rows first
         if not ledger_alloc(si, sf, ctl_f[C_T], b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i,
                             l_f, ctl_i):
@@ -609,6 +600,19 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
     # lasts, the watch would say "not stale" and is not asked. Negative: ask.
     budget = -1.0
     while True:
+        if forces_due:
+            ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel,
+                         b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion,
+                         pl_p, pl_n, fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw,
+                         pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f,
+                         chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, s_ft)
+            if not ok:
+                ctl_i[C_STATUS] = ST_ERROR
+                return
+            # the first force pass of a run (PHASE_START) only starts a step
+            counted = phase != PHASE_START
+            kick = 0.5 * dt if counted else 0.0
+            phase = PHASE_MID
         grow = False
         if kick >= 0.0:
             # forces of the step are known: the ledger's rows (at the contact's time and pose)
@@ -671,15 +675,5 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             if d1 + d2 > far_lim or budget < 0.0:
                 ctl_i[C_STATUS] = ST_REBUILD
                 return
-        ok = _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
-                     b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
-                     pl_n, fv,
-                     f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn,
-                     pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
-                     s_kind, f_plane, f_motion, s_ft)
-        if not ok:
-            ctl_i[C_STATUS] = ST_ERROR
-            return
-        kick = 0.5 * dt
-        counted = True
+        forces_due = True
 '''

@@ -80,48 +80,75 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def phases(sim, calls: int) -> dict:
-    """Mean wall and CPU (process) time [us] of one call of each phase of the step kernel
-    (drift, contact forces, force gathering + closing kick, a list rebuild), called on the
-    simulation's own arrays as ``advance`` calls them. The state moves on meanwhile; only the
-    times are of interest."""
+    """Mean wall and CPU (process) time [us] of one call of each pass of the step kernel,
+    called ``calls`` times in a row from a compiled loop on the simulation's own arrays with
+    the arguments ``advance`` gives them, and of a list rebuild (called from Python, as the
+    Simulation does).
+
+    The loop is compiled because a call from Python pays Numba's dispatch on every argument:
+    30-45 us for these 30-50 arrays, as much as the pass itself (earlier sessions' tables
+    included it). The passes: ``drift`` (opening kick + drift of the body pass), ``gather``
+    (force sums + closing kick), ``body_pass`` (both, as the kernel runs them between two
+    steps), ``forces`` (geometry, groups, forces: ``_forces``). The state moves on meanwhile
+    (dt = 0 for the body passes, so the bodies stay put); only the times are of interest."""
     k, s = sim._kernel, sim
-    dt = s.dt
+    nt = int(s.ctl_i[L.C_FLAGS]) // L.FLAG_THREADS
+    bodies = k.bodies
+    forces_fn = k._forces
 
-    def drift():
-        k.bodies(False, 0.0, True, dt, 0.5 * dt, s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign,
-                 s.s_ft, s.live, s.b_invm, s.b_force, s.b_torque, s.b_mode, s.b_motion, s.b_pos,
-                 s.b_vel, s.b_q, s.b_L, s.b_omega, s.b_vp, s.b_wp, s.b_inertia, s.b_pos0,
-                 s.b_q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off, s.p_pos,
-                 s.m_state, s.chunk_f, s.chunk_i, s.b_rot)
-
-    def forces():
-        k._forces(s.ctl_i, s.ctl_f, dt, s.si, s.sf, s.gptr, s.act, s.p_pos, s.p_rad, s.b_pos,
-                  s.b_vel, s.b_omega, s.b_vp, s.b_wp, s.b_q, s.b_invm, s.b_req, s.m_state,
-                  s.pl_motion, s.me_motion, s.pl_p, s.pl_n, s.fv, s.f_edges, s.f_verts,
-                  s.e_verts, s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg, s.pn, s.pt,
-                  s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i, s.live, s.s_pa,
-                  s.s_pb, s.s_kind, s.f_plane, s.f_motion, s.s_ft)
-
-    def kick():
-        k.bodies(True, 0.5 * dt, False, dt, 0.5 * dt, s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign,
-                 s.s_ft, s.live, s.b_invm, s.b_force, s.b_torque, s.b_mode, s.b_motion, s.b_pos,
-                 s.b_vel, s.b_q, s.b_L, s.b_omega, s.b_vp, s.b_wp, s.b_inertia, s.b_pos0,
-                 s.b_q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off, s.p_pos,
-                 s.m_state, s.chunk_f, s.chunk_i, s.b_rot)
-
-    def rebuild():
-        s._rebuild()
-
-    out = {"slots": int(len(s.si))}
-    for name, fn in (("drift", drift), ("forces", forces), ("gather_kick", kick),
-                     ("rebuild", rebuild)):
-        fn()
-        n = calls if name != "rebuild" else max(1, calls // 50)
-        t0, c0 = time.perf_counter(), time.process_time()
+    @numba.njit
+    def loop_bodies(n, gather, drift, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm,
+                    b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp,
+                    b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off,
+                    p_pos, m_state, chunk_f, chunk_i, b_rot, nt):
         for _ in range(n):
-            fn()
-        out[f"{name}_us"] = 1e6 * (time.perf_counter() - t0) / n
-        out[f"{name}_cpu_us"] = 1e6 * (time.process_time() - c0) / n
+            bodies(gather, 0.0, drift, 0.0, 0.0, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live,
+                   b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
+                   b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
+                   b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot, nt)
+
+    @numba.njit
+    def loop_forces(n, ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel,
+                    b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion,
+                    pl_p, pl_n, fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red,
+                    pair_dmg, pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa,
+                    s_pb, s_kind, f_plane, f_motion, s_ft):
+        for _ in range(n):
+            forces_fn(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
+                      b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n,
+                      fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg,
+                      pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
+                      s_kind, f_plane, f_motion, s_ft)
+
+    body_args = (s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign, s.s_ft, s.live, s.b_invm, s.b_force,
+                 s.b_torque, s.b_mode, s.b_motion, s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega,
+                 s.b_vp, s.b_wp, s.b_inertia, s.b_pos0, s.b_q0, s.b_peb, s.b_ref_pos,
+                 s.b_ref_q, s.b_offmax, s.p_off, s.p_pos, s.m_state, s.chunk_f, s.chunk_i,
+                 s.b_rot, nt)
+    force_args = (s.ctl_i, s.ctl_f, s.dt, s.si, s.sf, s.gptr, s.act, s.p_pos, s.p_rad,
+                  s.b_pos, s.b_vel, s.b_omega, s.b_vp, s.b_wp, s.b_q, s.b_invm, s.b_req,
+                  s.m_state, s.pl_motion, s.me_motion, s.pl_p, s.pl_n, s.fv, s.f_edges,
+                  s.f_verts, s.e_verts, s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg,
+                  s.pn, s.pt, s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i,
+                  s.live, s.s_pa, s.s_pb, s.s_kind, s.f_plane, s.f_motion, s.s_ft)
+    out = {"slots": int(len(s.si)), "threads": nt}
+    runs = (("drift", lambda n: loop_bodies(n, False, True, *body_args)),
+            ("gather", lambda n: loop_bodies(n, True, False, *body_args)),
+            ("body_pass", lambda n: loop_bodies(n, True, True, *body_args)),
+            ("forces", lambda n: loop_forces(n, *force_args)))
+    for name, fn in runs:
+        fn(2)
+        t0, c0 = time.perf_counter(), time.process_time()
+        fn(calls)
+        out[f"{name}_us"] = 1e6 * (time.perf_counter() - t0) / calls
+        out[f"{name}_cpu_us"] = 1e6 * (time.process_time() - c0) / calls
+    n = max(1, calls // 50)
+    s._rebuild()
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(n):
+        s._rebuild()
+    out["rebuild_us"] = 1e6 * (time.perf_counter() - t0) / n
+    out["rebuild_cpu_us"] = 1e6 * (time.process_time() - c0) / n
     return out
 
 

@@ -30,7 +30,7 @@ def _grow_i(a, n):
     return b
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, _nrt=False)
 def _dist2(x, i, y, j):
     """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
     d2 = 0.0
@@ -120,7 +120,7 @@ def body_pairs(pos, rb, free, skin):
     return out[:m][idx]
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, _nrt=False)
 def _dist2_to_facet(x, y, z, fv, f):
     """Squared distance [m^2] from (x, y, z) to facet ``f`` of ``fv`` (nf, 3, 3)."""
     px, py, pz, _code = closest_on_triangle(
@@ -194,7 +194,7 @@ def facet_grid(fv, cell):
     return out_lo, dims, cnt, idx
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     """Pebbles p0..p1-1 within ``p_rad + reach`` of ``centre``, ascending, into ``out``;
     returns how many."""
@@ -211,7 +211,7 @@ def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     return n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     """Filter ``keep[:nk]`` (in place, order kept) to pebbles that reach the bounding box of
     pebbles ``other[:no]`` (each inflated by its radius) within their radius plus ``skin``."""
@@ -247,7 +247,7 @@ def _reserve(si, n):
     return _grow_i(si, n)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, _nrt=False)
 def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     """Every column of a new slot row (the table is allocated uninitialised)."""
     si[s, L.KIND] = kind
@@ -270,7 +270,7 @@ def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     si[s, L.NEW] = 0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j, pr, group):
     """Slots of the pebble pairs of ``near_a[:na]`` x ``near_b[:nbb]`` within ``skin``, written
     from row ``ns``; returns the new row count, or -1 if ``si`` is full (grow it and call
@@ -520,7 +520,7 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
     return gap
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, _nrt=False)
 def _order_key(si, s, out):
     """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body
     b, pebble a, pebble b), then planes by (body, plane, pebble), then facets by (mesh, body,
@@ -544,7 +544,7 @@ def _order_key(si, s, out):
         out[4] = si[s, L.B]
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, _nrt=False)
 def _compare(x, y):
     for k in range(5):
         if x[k] < y[k]:

@@ -103,9 +103,15 @@ def body_pairs(pos, rb, free, skin):
                     if z < 0 or z >= dims[2]:
                         continue
                     c2 = (x * dims[1] + y) * dims[2] + z
-                    for kk in range(cnt[c2], cnt[c2 + 1]):
+                    # a cell lists its bodies in increasing order: skip those up to i once
+                    # (a j <= i test per candidate was a branch mispredicted half the time)
+                    k0 = cnt[c2]
+                    k1 = cnt[c2 + 1]
+                    while k0 < k1 and order[k0] <= i:
+                        k0 += 1
+                    for kk in range(k0, k1):
                         j = order[kk]
-                        if j <= i or (free[i] == 0 and free[j] == 0):
+                        if free[i] == 0 and free[j] == 0:
                             continue
                         lim = rb[i] + rb[j] + skin
                         if _dist2(pos, i, pos, j) < lim * lim:

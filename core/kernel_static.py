@@ -582,11 +582,27 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
                     p_pos[p, 1] = b_pos[i, 1]
                     p_pos[p, 2] = b_pos[i, 2]
             else:
+                # the rotation matrix once per body: 9 products a pebble instead of a
+                # quaternion rotation's 15 (hundreds of pebbles per clump)
+                r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
+                r01 = 2.0 * (qx * qy - qw * qz)
+                r02 = 2.0 * (qx * qz + qw * qy)
+                r10 = 2.0 * (qx * qy + qw * qz)
+                r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
+                r12 = 2.0 * (qy * qz - qw * qx)
+                r20 = 2.0 * (qx * qz - qw * qy)
+                r21 = 2.0 * (qy * qz + qw * qx)
+                r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+                bx = b_pos[i, 0]
+                by = b_pos[i, 1]
+                bz = b_pos[i, 2]
                 for p in range(b_peb[i], b_peb[i + 1]):
-                    x, y, z = qrot(qw, qx, qy, qz, p_off[p, 0], p_off[p, 1], p_off[p, 2])
-                    p_pos[p, 0] = b_pos[i, 0] + x
-                    p_pos[p, 1] = b_pos[i, 1] + y
-                    p_pos[p, 2] = b_pos[i, 2] + z
+                    ox = p_off[p, 0]
+                    oy = p_off[p, 1]
+                    oz = p_off[p, 2]
+                    p_pos[p, 0] = bx + (r00 * ox + r01 * oy + r02 * oz)
+                    p_pos[p, 1] = by + (r10 * ox + r11 * oy + r12 * oz)
+                    p_pos[p, 2] = bz + (r20 * ox + r21 * oy + r22 * oz)
             dx = b_pos[i, 0] - b_ref_pos[i, 0]
             dy = b_pos[i, 1] - b_ref_pos[i, 1]
             dz = b_pos[i, 2] - b_ref_pos[i, 2]

@@ -235,6 +235,33 @@ def _end_contact(s, si):
     si[s, ROW_B] = -1
 
 
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
+def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
+    """Whether slot ``s``, apart at the last step, is still apart, from the compact columns
+    alone: most pebble-pair candidates of a clump scene are within the skin but apart, and
+    their wide slot rows are not read (the memory traffic, not the arithmetic, is what
+    costs)."""
+    if live[s] != 0:
+        return False
+    if s_kind[s] == 0:
+        pa = s_pa[s]
+        pb = s_pb[s]
+        dx = p_pos[pa, 0] - p_pos[pb, 0]
+        dy = p_pos[pa, 1] - p_pos[pb, 1]
+        dz = p_pos[pa, 2] - p_pos[pb, 2]
+        lim = p_rad[pa] + p_rad[pb]
+        return dx * dx + dy * dy + dz * dz >= lim * lim
+    if s_kind[s] == 2:
+        # a pebble at least its radius from the facet's plane cannot touch the facet
+        pa = s_pa[s]
+        f = s_pb[s]
+        mot = f_motion[f]
+        lx, ly, lz = to_reference(m_state, mot, p_pos[pa, 0], p_pos[pa, 1], p_pos[pa, 2])
+        d = f_plane[f, 0] * lx + f_plane[f, 1] * ly + f_plane[f, 2] * lz - f_plane[f, 3]
+        return abs(d) >= p_rad[pa]
+    return False
+
+
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
@@ -254,37 +281,17 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
 def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                               f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
                               s_kind, f_plane, f_motion):
-    """Geometry of every slot; ``live[s]`` becomes 1 for touching slots and stays 1 for slots
-    touching at the last step (their end is processed by the force pass, which resets it).
-
-    Most pebble-pair candidates of a clump scene are within the skin but apart: they are
-    rejected from the compact ``s_pa``/``s_pb``/``s_kind`` columns without touching their
-    wide slot rows (the memory traffic, not the arithmetic, is what costs)."""
+    """Geometry of every slot not :func:`_rejected`; ``live[s]`` becomes 1 for touching slots
+    and stays 1 for slots touching at the last step (their end is processed by the force
+    pass, which resets it)."""
     n = si.shape[0]
     for c in range(c0, c1):
         lo, hi = _chunk(c, n)
         worst = 0.0
         ws = -1
         for s in range(lo, hi):
-            if s_kind[s] == 0 and live[s] == 0:
-                pa = s_pa[s]
-                pb = s_pb[s]
-                dx = p_pos[pa, 0] - p_pos[pb, 0]
-                dy = p_pos[pa, 1] - p_pos[pb, 1]
-                dz = p_pos[pa, 2] - p_pos[pb, 2]
-                lim = p_rad[pa] + p_rad[pb]
-                if dx * dx + dy * dy + dz * dz >= lim * lim:
-                    continue
-            elif s_kind[s] == 2 and live[s] == 0:
-                # a pebble at least its radius from the facet's plane cannot touch the facet
-                pa = s_pa[s]
-                f = s_pb[s]
-                mot = f_motion[f]
-                lx, ly, lz = to_reference(m_state, mot, p_pos[pa, 0], p_pos[pa, 1],
-                                          p_pos[pa, 2])
-                d = f_plane[f, 0] * lx + f_plane[f, 1] * ly + f_plane[f, 2] * lz - f_plane[f, 3]
-                if abs(d) >= p_rad[pa]:
-                    continue
+            if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
+                continue
             delta, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                                     f_verts, me_motion, m_state)
             if si[s, VALID] == 1:

@@ -23,7 +23,7 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.kernel_static import (_balanced, _blocks, _check_bodies, _chunk, _end_contact,
-    _facet_rejected, _first, _start_contact, bodies, contacts_geometry,
+    _facet_rejected, _first, _geometry, _rejected, _start_contact, bodies, contacts_geometry,
     update_walls, wall_displacement, watch_margin)
 
 
@@ -262,7 +262,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, s_ft, nt=0):
+                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, nt=0):
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
     nb = _blocks(nt)
@@ -272,7 +272,8 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
-                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_ft)
+                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_ft, s_pa,
+                                s_pb, s_kind, f_plane, f_motion)
 
 
 @numba.njit(cache=True, error_model='numpy', _nrt=False)
@@ -280,14 +281,30 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
                             pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live,
-                            s_ft):
+                            s_ft, s_pa, s_pb, s_kind, f_plane, f_motion):
+    """Contact start and end (without groups), forces, energies and the ledger of every live
+    slot. Without groups (single spheres and planes) each slot's geometry is computed here
+    first, as ``contacts_geometry`` would, so its rows are read once a step."""
     n = si.shape[0]
     for c in range(c0, c1):
         lo, hi = _chunk(c, n)
         bad = -1
         need = 0
         nlive = 0
+        worst = 0.0
+        ws = -1
         for s in range(lo, hi):
+            if not grouped:
+                if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane,
+                             f_motion):
+                    continue
+                dg, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
+                                     f_verts, me_motion, m_state)
+                if si[s, VALID] == 1:
+                    live[s] = 1
+                    if dg > worst * rmin:  # (the division only for a new worst)
+                        worst = dg / rmin
+                        ws = s
             if live[s] == 0:
                 continue  # was and is separated: its force columns are already zero
             if not grouped:
@@ -460,6 +477,9 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         chunk_i[c, 1] = bad
         chunk_i[c, 2] = need
         chunk_i[c, 4] = nlive
+        if not grouped:
+            chunk_f[c, 0] = worst
+            chunk_i[c, 0] = ws
 
 
 @numba.njit(cache=True, error_model='numpy')
@@ -521,19 +541,19 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     grouped = (ctl_i[C_FLAGS] & FLAG_GROUPED) != 0
     damage = (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0
     nt = ctl_i[C_FLAGS] // FLAG_THREADS
-    # The geometry pass rejects far candidates from the compact columns (half the cost of the
-    # force pass for 2000 settled spheres when it was done there from the wide slot rows).
-    contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
-                      me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
-                      f_plane, f_motion, nt)
+    # With clumps or meshes every slot's geometry must be known before the groups pass; without
+    # them the force pass computes it (one pass over the rows instead of two).
     if grouped:
+        contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
+                          me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
+                          f_plane, f_motion, nt)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                         live, nt)
     contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, s_ft, nt)
+                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, nt)
     worst = 0.0
     ws = -1
     bad = -1

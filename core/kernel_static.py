@@ -471,10 +471,7 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
                 continue
             mode = b_mode[i]
             u = 0.0
-            if mode == 0 and b_inertia[i, 0] == b_inertia[i, 1] \
-                    and b_inertia[i, 0] == b_inertia[i, 2]:
-                # Isotropic body (every sphere): omega = L / I in the world frame, and the free
-                # rotation is one turn about it, applied on the world side of q.
+            if mode == 0:
                 im = b_invm[i]
                 vx = b_vel[i, 0] + h * (b_force[i, 0] * im + gravity[0])
                 vy = b_vel[i, 1] + h * (b_force[i, 1] * im + gravity[1])
@@ -482,27 +479,46 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
                 lx = b_L[i, 0] + h * b_torque[i, 0]
                 ly = b_L[i, 1] + h * b_torque[i, 1]
                 lz = b_L[i, 2] + h * b_torque[i, 2]
-                x = b_pos[i, 0] + dt * vx
-                y = b_pos[i, 1] + dt * vy
-                z = b_pos[i, 2] + dt * vz
                 b_vel[i, 0] = vx
                 b_vel[i, 1] = vy
                 b_vel[i, 2] = vz
                 b_L[i, 0] = lx
                 b_L[i, 1] = ly
                 b_L[i, 2] = lz
-                b_pos[i, 0] = x
-                b_pos[i, 1] = y
-                b_pos[i, 2] = z
+                b_pos[i, 0] += dt * vx
+                b_pos[i, 1] += dt * vy
+                b_pos[i, 2] += dt * vz
                 u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
-                ii = 1.0 / b_inertia[i, 0]
-                wx = lx * ii
-                wy = ly * ii
-                wz = lz * ii
-                cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
-                k = 0.5 * dt * sc
-                qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[i, 0], b_q[i, 1],
-                                      b_q[i, 2], b_q[i, 3])
+                if b_inertia[i, 0] == b_inertia[i, 1] and b_inertia[i, 0] == b_inertia[i, 2]:
+                    # Isotropic body (every sphere): omega = L / I in the world frame, and the
+                    # free rotation is one turn about it, applied on the world side of q.
+                    ii = 1.0 / b_inertia[i, 0]
+                    wx = lx * ii
+                    wy = ly * ii
+                    wz = lz * ii
+                    cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
+                    k = 0.5 * dt * sc
+                    qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[i, 0], b_q[i, 1],
+                                          b_q[i, 2], b_q[i, 3])
+                    wpx = (lx + h * b_torque[i, 0]) * ii
+                    wpy = (ly + h * b_torque[i, 1]) * ii
+                    wpz = (lz + h * b_torque[i, 2]) * ii
+                else:
+                    # Euler's equations by the symplectic splitting, in the principal frame
+                    qw = b_q[i, 0]
+                    qx = b_q[i, 1]
+                    qy = b_q[i, 2]
+                    qz = b_q[i, 3]
+                    p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx, ly, lz)
+                    qw, qx, qy, qz, p0, p1, p2 = free_rotation(
+                        qw, qx, qy, qz, p0, p1, p2, b_inertia[i, 0], b_inertia[i, 1],
+                        b_inertia[i, 2], dt)
+                    wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0],
+                                      p1 / b_inertia[i, 1], p2 / b_inertia[i, 2])
+                    p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx + h * b_torque[i, 0],
+                                          ly + h * b_torque[i, 1], lz + h * b_torque[i, 2])
+                    wpx, wpy, wpz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0],
+                                         p1 / b_inertia[i, 1], p2 / b_inertia[i, 2])
                 b_q[i, 0] = qw
                 b_q[i, 1] = qx
                 b_q[i, 2] = qy
@@ -513,43 +529,9 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
                 b_vp[i, 0] = vx + h * (b_force[i, 0] * im + gravity[0])
                 b_vp[i, 1] = vy + h * (b_force[i, 1] * im + gravity[1])
                 b_vp[i, 2] = vz + h * (b_force[i, 2] * im + gravity[2])
-                b_wp[i, 0] = (lx + h * b_torque[i, 0]) * ii
-                b_wp[i, 1] = (ly + h * b_torque[i, 1]) * ii
-                b_wp[i, 2] = (lz + h * b_torque[i, 2]) * ii
-            elif mode == 0:
-                for k in range(3):
-                    b_vel[i, k] += h * (b_force[i, k] * b_invm[i] + gravity[k])
-                    b_L[i, k] += h * b_torque[i, k]
-                    b_pos[i, k] += dt * b_vel[i, k]
-                u = dt * math.sqrt(b_vel[i, 0] * b_vel[i, 0] + b_vel[i, 1] * b_vel[i, 1]
-                                   + b_vel[i, 2] * b_vel[i, 2])
-                qw = b_q[i, 0]
-                qx = b_q[i, 1]
-                qy = b_q[i, 2]
-                qz = b_q[i, 3]
-                p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
-                qw, qx, qy, qz, p0, p1, p2 = free_rotation(
-                    qw, qx, qy, qz, p0, p1, p2, b_inertia[i, 0], b_inertia[i, 1],
-                    b_inertia[i, 2], dt)
-                b_q[i, 0] = qw
-                b_q[i, 1] = qx
-                b_q[i, 2] = qy
-                b_q[i, 3] = qz
-                wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
-                                  p2 / b_inertia[i, 2])
-                b_omega[i, 0] = wx
-                b_omega[i, 1] = wy
-                b_omega[i, 2] = wz
-                for k in range(3):
-                    b_vp[i, k] = b_vel[i, k] + h * (b_force[i, k] * b_invm[i] + gravity[k])
-                p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0] + h * b_torque[i, 0],
-                                      b_L[i, 1] + h * b_torque[i, 1],
-                                      b_L[i, 2] + h * b_torque[i, 2])
-                wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
-                                  p2 / b_inertia[i, 2])
-                b_wp[i, 0] = wx
-                b_wp[i, 1] = wy
-                b_wp[i, 2] = wz
+                b_wp[i, 0] = wpx
+                b_wp[i, 1] = wpy
+                b_wp[i, 2] = wpz
             elif mode == 2:
                 ms = m_state[b_motion[i]]
                 x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[i, 0] - ms[7],

@@ -30,6 +30,15 @@ def _grow_i(a, n):
     return b
 
 
+@numba.njit(cache=True)
+def _grow_1(a):
+    """``a`` (1-d int64) copied into an array twice as long (element by element, as _grow_i)."""
+    b = np.empty(2 * a.shape[0], dtype=np.int64)
+    for i in range(a.shape[0]):
+        b[i] = a[i]
+    return b
+
+
 @numba.njit(forceinline=True)
 def _dist2(x, i, y, j):
     """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
@@ -343,9 +352,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
         if ns > start:
             ng += 1
             if ng + 1 >= gptr.shape[0]:
-                g2 = np.empty(2 * gptr.shape[0], dtype=np.int64)
-                g2[: gptr.shape[0]] = gptr
-                gptr = g2
+                gptr = _grow_1(gptr)
             gptr[ng] = ns
     # pebble-plane
     for i in range(nb):
@@ -372,9 +379,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
             if ns > start:
                 ng += 1
                 if ng + 1 >= gptr.shape[0]:
-                    g2 = np.empty(2 * gptr.shape[0], dtype=np.int64)
-                    g2[: gptr.shape[0]] = gptr
-                    gptr = g2
+                    gptr = _grow_1(gptr)
                 gptr[ng] = ns
     # pebble-facet: facets near the body's bounding sphere first, then its pebbles against
     # those facets only
@@ -468,9 +473,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
             if ns > start:
                 ng += 1
                 if ng + 1 >= gptr.shape[0]:
-                    g2 = np.empty(2 * gptr.shape[0], dtype=np.int64)
-                    g2[: gptr.shape[0]] = gptr
-                    gptr = g2
+                    gptr = _grow_1(gptr)
                 gptr[ng] = ns
     si = si[:ns].copy()
     sf = np.zeros((ns, nf_cols))

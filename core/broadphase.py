@@ -40,6 +40,47 @@ def _grow_1(a):
 
 
 @numba.njit(forceinline=True)
+def _sift(a, lo, root, n):
+    """Move ``a[lo + root]`` down the max-heap ``a[lo:lo + n]`` to its place."""
+    v = a[lo + root]
+    while True:
+        child = 2 * root + 1
+        if child >= n:
+            break
+        if child + 1 < n and a[lo + child + 1] > a[lo + child]:
+            child += 1
+        if a[lo + child] <= v:
+            break
+        a[lo + root] = a[lo + child]
+        root = child
+    a[lo + root] = v
+
+
+@numba.njit(cache=True)
+def _sort_i(a, lo, hi):
+    """Sort ``a[lo:hi]`` (int64, distinct values) ascending in place: insertion sort for short
+    runs, heapsort for long ones. Hand-written because Numba's ``np.sort`` (quicksort) and
+    ``np.argsort(kind="mergesort")`` took 1.4 s of a cold first run to compile."""
+    n = hi - lo
+    if n <= 16:
+        for q in range(lo + 1, hi):
+            v = a[q]
+            j = q
+            while j > lo and a[j - 1] > v:
+                a[j] = a[j - 1]
+                j -= 1
+            a[j] = v
+        return
+    for root in range(n // 2 - 1, -1, -1):
+        _sift(a, lo, root, n)
+    for end in range(n - 1, 0, -1):
+        v = a[lo]
+        a[lo] = a[lo + end]
+        a[lo + end] = v
+        _sift(a, lo, numba.int64(0), end)
+
+
+@numba.njit(forceinline=True)
 def _dist2(x, i, y, j):
     """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
     d2 = 0.0
@@ -57,7 +98,7 @@ def body_pairs(pos, rb, free, skin):
     out = np.empty((max(16, 4 * nb), 2), dtype=np.int64)
     m = 0
     if nb < 2:
-        return out[:0]
+        return np.empty((0, 2), dtype=np.int64)
     rmax = 0.0
     lo = np.empty(3)
     hi = np.empty(3)
@@ -123,10 +164,21 @@ def body_pairs(pos, rb, free, skin):
                             out[m, 0] = i
                             out[m, 1] = j
                             m += 1
-    # Sort by (i, j) so the candidate order does not depend on the cell layout.
-    keys = out[:m, 0] * nb + out[:m, 1]
-    idx = np.argsort(keys, kind="mergesort")
-    return out[:m][idx]
+    # Sort by (i, j) so the candidate order does not depend on the cell layout. The pairs
+    # come in order of i (the outer loop) with distinct j, so only each i's run of j is sorted.
+    js = np.empty(m, dtype=np.int64)
+    for q in range(m):
+        js[q] = out[q, 1]
+    q0 = numba.int64(0)
+    for q in range(1, m + 1):
+        if q == m or out[q, 0] != out[q0, 0]:
+            _sort_i(js, q0, q)
+            q0 = q
+    res = np.empty((m, 2), dtype=np.int64)
+    for q in range(m):
+        res[q, 0] = out[q, 0]
+        res[q, 1] = js[q]
+    return res
 
 
 @numba.njit(forceinline=True)
@@ -429,7 +481,8 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                                 ncand += 1
             if ncand == 0:
                 continue
-            cl = np.sort(cand[:ncand])
+            _sort_i(cand, numba.int64(0), ncand)
+            cl = cand
             for kk in range(ncand):
                 f = cl[kk]
                 ax = fv[f, 1, 0] - fv[f, 0, 0]

@@ -18,6 +18,11 @@ from producedem.core import layout as L
 from producedem.core.motion import to_reference
 from producedem.core.trigeom import closest_on_triangle
 
+# Integer constants passed to jitted helpers, and counters that start at a constant, are
+# written ``numba.int64(0)``: Numba types a bare constant as an integer literal (a counter too,
+# while type inference has not yet seen it change) and compiles the helper once more for each
+# literal (``docs/performance.md``, "First-call compile time").
+
 
 @numba.njit(cache=True)
 def _grow_i(a, n):
@@ -345,7 +350,7 @@ def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j
             if _dist2(p_pos, pa, p_pos, pb) < lim * lim:
                 if ns >= si.shape[0]:
                     return -1
-                _put_slot(si, ns, L.PP, pa, pb, i, j, -1, pr, group)
+                _put_slot(si, ns, L.PP, pa, pb, i, j, numba.int64(-1), pr, group)
                 ns += 1
     return ns
 
@@ -366,8 +371,8 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     cap = max(64, 2 * pairs.shape[0] + 2 * nb, cap_hint)
     si = np.empty((cap, L.NI), dtype=np.int64)
     gptr = np.empty(max(64, pairs.shape[0] + nb + 1), dtype=np.int64)
-    ns = 0
-    ng = 0
+    ns = numba.int64(0)
+    ng = numba.int64(0)
     gptr[0] = 0
     # pebble pairs: only pebbles that can reach the other body's bounding sphere take part
     # (for two touching 375-pebble apples, a few dozen each instead of 375 x 375 tests)
@@ -426,7 +431,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 for k in range(3):
                     d += (p_pos[pa, k] - pl_p[w, k]) * pl_n[w, k]
                 if d < p_rad[pa] + skin:
-                    _put_slot(si, ns, L.PLANE, pa, w, i, -1, w, pr, ng)
+                    _put_slot(si, ns, L.PLANE, pa, w, i, numba.int64(-1), w, pr, ng)
                     ns += 1
             if ns > start:
                 ng += 1
@@ -465,7 +470,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                     or c0z >= dims[2]:
                 continue
             query += 1
-            ncand = 0
+            ncand = numba.int64(0)
             base = g_ptr_off[m]
             for x in range(max(c0x, 0), min(c1x, dims[0] - 1) + 1):
                 for y in range(max(c0y, 0), min(c1y, dims[1] - 1) + 1):
@@ -521,7 +526,8 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 if nfound > 0:
                     si = _reserve(si, ns + nfound)
                 for kk in range(nfound):
-                    _put_slot(si, ns, L.FACET, pa, found[kk], i, -1, m, pr, ng)
+                    _put_slot(si, ns, L.FACET, pa, found[kk], i, numba.int64(-1), m, pr,
+                              ng)
                     ns += 1
             if ns > start:
                 ng += 1
@@ -632,7 +638,7 @@ def transfer(old_i, old_f, new_i, new_f):
     no = old_i.shape[0]
     nn = new_i.shape[0]
     lost = 0
-    j = 0
+    j = numba.int64(0)
     for o in range(no):
         if old_i[o, L.PREV] != 1:
             continue

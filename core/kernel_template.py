@@ -179,7 +179,7 @@ def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts
         for g in range(lo, hi):
             s0 = gptr[g]
             s1 = gptr[g + 1]
-            nl = 0
+            nl = numba.int64(0)  # not a literal: one compile of the helpers it is passed to
             for s in range(s0, s1):
                 if live[s] == 1:
                     idx[nl] = s

@@ -59,6 +59,10 @@ def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
     return qw, qx, qy, qz, p0, p1, p2
 
 
+# The axis as an int64, not a literal: one compile of _axis_rotation instead of three.
+_K0, _K1, _K2 = numba.int64(0), numba.int64(1), numba.int64(2)
+
+
 @numba.njit(forceinline=True)
 def free_rotation(qw, qx, qy, qz, p0, p1, p2, i0, i1, i2, h):
     """Advance a free rigid body's orientation by ``h`` [s] (symplectic splitting).
@@ -68,11 +72,11 @@ def free_rotation(qw, qx, qy, qz, p0, p1, p2, i0, i1, i2, h):
     symplectic, exact for spheres. ``p`` is the angular momentum in the body frame, ``i`` the
     principal moments. Returns the new (q, p), q renormalised.
     """
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(2, h * p2 / i2, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K2, h * p2 / i2, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
     n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
     return qw / n, qx / n, qy / n, qz / n, p0, p1, p2
 

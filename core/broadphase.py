@@ -4,7 +4,9 @@ Rebuilt only when the largest displacement since the last build could close the 
 (``|dx_a| + |dx_b| > skin``). Body pairs come from a cell list over bounding spheres; the
 pebbles of each close body pair are then tested pairwise; pebble–plane candidates come from the
 planes' signed distances; pebble–facet candidates from a uniform grid over each mesh's facets,
-built once in the mesh's own (reference) frame. Everything here is Numba.
+built once in the mesh's own (reference) frame. Everything here is Numba, compiled with
+``error_model="numpy"`` as the kernel is (``kernel_static``): Numba builds every overloaded
+helper (``min``, ``np.empty``, ...) once per set of compile flags.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from producedem.core.trigeom import closest_on_triangle
 # literal (``docs/performance.md``, "First-call compile time").
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _grow_i(a, n):
     b = np.empty((max(2 * a.shape[0], n), a.shape[1]), dtype=a.dtype)
     # Element by element, not ``b[:len(a)] = a``: an array-to-slice assignment compiles Numba's
@@ -35,7 +37,7 @@ def _grow_i(a, n):
     return b
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _grow_1(a):
     """``a`` (1-d int64) copied into an array twice as long (element by element, as _grow_i)."""
     b = np.empty(2 * a.shape[0], dtype=np.int64)
@@ -44,7 +46,7 @@ def _grow_1(a):
     return b
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _sift(a, lo, root, n):
     """Move ``a[lo + root]`` down the max-heap ``a[lo:lo + n]`` to its place."""
     v = a[lo + root]
@@ -61,7 +63,7 @@ def _sift(a, lo, root, n):
     a[lo + root] = v
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _sort_i(a, lo, hi):
     """Sort ``a[lo:hi]`` (int64, distinct values) ascending in place: insertion sort for short
     runs, heapsort for long ones. Hand-written because Numba's ``np.sort`` (quicksort) and
@@ -85,7 +87,7 @@ def _sort_i(a, lo, hi):
         _sift(a, lo, numba.int64(0), end)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _dist2(x, i, y, j):
     """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
     d2 = 0.0
@@ -95,7 +97,7 @@ def _dist2(x, i, y, j):
     return d2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def body_pairs(pos, rb, free, skin):
     """Pairs (i < j) of bodies whose bounding spheres are within ``skin`` [m], at least one
     of them free. Returns an (m, 2) int64 array ordered by i then by discovery."""
@@ -186,7 +188,7 @@ def body_pairs(pos, rb, free, skin):
     return res
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _dist2_to_facet(x, y, z, fv, f):
     """Squared distance [m^2] from (x, y, z) to facet ``f`` of ``fv`` (nf, 3, 3)."""
     px, py, pz, _code = closest_on_triangle(
@@ -195,7 +197,7 @@ def _dist2_to_facet(x, y, z, fv, f):
     return (x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def facet_grid(fv, cell):
     """Uniform grid over facets ``fv`` (nf, 3, 3) with cells of size ``cell`` [m].
 
@@ -260,7 +262,7 @@ def facet_grid(fv, cell):
     return out_lo, dims, cnt, idx
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     """Pebbles p0..p1-1 within ``p_rad + reach`` of ``centre``, ascending, into ``out``;
     returns how many."""
@@ -277,7 +279,7 @@ def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     return n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     """Filter ``keep[:nk]`` (in place, order kept) to pebbles that reach the bounding box of
     pebbles ``other[:no]`` (each inflated by its radius) within their radius plus ``skin``."""
@@ -305,7 +307,7 @@ def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     return n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _reserve(si, n):
     """``si`` with room for at least ``n`` rows (copied into a larger table if needed)."""
     if n <= si.shape[0]:
@@ -313,7 +315,7 @@ def _reserve(si, n):
     return _grow_i(si, n)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     """Every column of a new slot row (the table is allocated uninitialised)."""
     si[s, L.KIND] = kind
@@ -336,7 +338,7 @@ def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     si[s, L.NEW] = 0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j, pr, group):
     """Slots of the pebble pairs of ``near_a[:na]`` x ``near_b[:nbb]`` within ``skin``, written
     from row ``ns``; returns the new row count, or -1 if ``si`` is full (grow it and call
@@ -355,7 +357,7 @@ def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j
     return ns
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
                 pl_p, pl_n, pl_mat, ms, me_motion, me_mat, me_f0, me_f1, fv, g_lo, g_dims,
                 g_ptr_off, g_ptr, g_idx_off, g_idx, nf_cols, cap_hint=0):
@@ -539,7 +541,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     return si, sf, gptr[: ng + 1].copy()
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr,
                    g_idx_off, g_idx, me_f0, reach):
     """Each body's gap [m] to the nearest wall surface (planes and mesh facets, meshes in the
@@ -582,7 +584,7 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
     return gap
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _order_key(si, s, out):
     """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body
     b, pebble a, pebble b), then planes by (body, plane, pebble), then facets by (mesh, body,
@@ -606,7 +608,7 @@ def _order_key(si, s, out):
         out[4] = si[s, L.B]
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def _compare(x, y):
     for k in range(5):
         if x[k] < y[k]:
@@ -616,7 +618,7 @@ def _compare(x, y):
     return 0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def transfer(old_i, old_f, new_i, new_f):
     """Copy contact state (ids, history, ledger rows) from old slots to the same new ones.
 
@@ -664,7 +666,7 @@ def transfer(old_i, old_f, new_i, new_f):
     return dn, dt, dsl, lost
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def body_slot_csr(si, nb):
     """For each body, the slots it takes part in (ascending) and its sign (+1 A, -1 B)."""
     ptr = np.zeros(nb + 1, dtype=np.int64)

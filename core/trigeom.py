@@ -7,7 +7,7 @@ from __future__ import annotations
 import numba
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy")
 def closest_on_triangle(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
     """Closest point to p on triangle abc and its feature code."""
     abx = bx - ax

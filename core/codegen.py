@@ -59,9 +59,14 @@ def _locate(fn: Callable, what: str) -> tuple[str, str]:
 
 
 def _dispatch(fname: str, args: str, calls: Sequence[str], default: str) -> str:
+    """``fname(which, args)`` calling ``calls[which]``; indices naming the same function share
+    one branch (damage sets are one function with different parameters: one inlined copy)."""
     lines = ["@numba.njit(forceinline=True, error_model='numpy')", f"def {fname}(which, {args}):"]
+    branches: dict[str, list[int]] = {}
     for i, c in enumerate(calls):
-        lines.append(f"    if which == {i}:")
+        branches.setdefault(c, []).append(i)
+    for c, idx in branches.items():
+        lines.append("    if " + " or ".join(f"which == {i}" for i in idx) + ":")
         lines.append(f"        return {c}({args})")
     lines.append(f"    return {default}")
     return "\n".join(lines) + "\n\n"
@@ -72,9 +77,13 @@ def generate_source(normal_laws, tangential_laws, reductions,
     """Kernel source and the modules it imports (for the hash)."""
     imports: list[str] = []
     modules: list[str] = []
+    aliases: dict[tuple[str, str], str] = {}
 
     def imp(fn, alias, what):
         mod, name = _locate(fn, what)
+        if (mod, name) in aliases:  # the same function for several indices: imported once
+            return aliases[(mod, name)]
+        aliases[(mod, name)] = alias
         imports.append(f"from {mod} import {name} as {alias}")
         modules.append(mod)
         return alias

@@ -357,7 +357,6 @@ def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j
     return ns
 
 
-@numba.njit(cache=True, error_model="numpy")
 def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
                 pl_p, pl_n, pl_mat, ms, me_motion, me_mat, me_f0, me_f1, fv, g_lo, g_dims,
                 g_ptr_off, g_ptr, g_idx_off, g_idx, nf_cols, cap_hint=0):
@@ -365,9 +364,28 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
 
     ``pl_p``/``pl_n`` current plane points and normals; meshes are searched in their reference
     frame (``ms`` are the motion states, ``me_motion`` each mesh's motion index). Returns
-    (slot_i, slot_f, group_ptr, n_groups). Slots of a group are contiguous; within a group
-    pebble pairs are ordered by (a, b), facets by (pebble, facet).
+    (slot_i, slot_f, group_ptr). Slots of a group are contiguous; within a group pebble pairs
+    are ordered by (a, b), facets by (pebble, facet).
+
+    The pebble-pair and plane slots and the facet slots are two compiled functions called from
+    here, so that a scene without meshes never compiles the facet search (about 1.5 s of a
+    cold first run).
     """
+    si, gptr, ns, ng = _pair_plane_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin,
+                                         pairs, pair_of, pl_p, pl_n, pl_mat, cap_hint)
+    if me_motion.shape[0] > 0:
+        si, gptr, ns, ng = _facet_slots(si, gptr, ns, ng, b_pos, b_rb, b_free, b_mat, b_peb,
+                                        p_pos, p_rad, skin, pair_of, ms, me_motion, me_mat,
+                                        me_f0, fv, g_lo, g_dims, g_ptr_off, g_ptr, g_idx_off,
+                                        g_idx)
+    return si[:ns].copy(), np.zeros((ns, nf_cols)), gptr[:ng + 1].copy()
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _pair_plane_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
+                      pl_p, pl_n, pl_mat, cap_hint):
+    """Pebble-pair and pebble-plane slots of :func:`build_slots`: (table, group pointers, rows
+    used, groups)."""
     nb = b_pos.shape[0]
     # the last build's size plus a margin: growing (copying) the table is what costs
     cap = max(64, 2 * pairs.shape[0] + 2 * nb, cap_hint)
@@ -440,6 +458,15 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 if ng + 1 >= gptr.shape[0]:
                     gptr = _grow_1(gptr)
                 gptr[ng] = ns
+    return si, gptr, ns, ng
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _facet_slots(si, gptr, ns, ng, b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin,
+                 pair_of, ms, me_motion, me_mat, me_f0, fv, g_lo, g_dims, g_ptr_off, g_ptr,
+                 g_idx_off, g_idx):
+    """Pebble-facet slots of :func:`build_slots`, appended from row ``ns`` and group ``ng``."""
+    nb = b_pos.shape[0]
     # pebble-facet: facets near the body's bounding sphere first, then its pebbles against
     # those facets only
     nfac = fv.shape[0]
@@ -536,17 +563,26 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 if ng + 1 >= gptr.shape[0]:
                     gptr = _grow_1(gptr)
                 gptr[ng] = ns
-    si = si[:ns].copy()
-    sf = np.zeros((ns, nf_cols))
-    return si, sf, gptr[: ng + 1].copy()
+    return si, gptr, ns, ng
 
 
-@numba.njit(cache=True, error_model="numpy")
 def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr,
                    g_idx_off, g_idx, me_f0, reach):
     """Each body's gap [m] to the nearest wall surface (planes and mesh facets, meshes in the
     motion states ``ms``) beyond its bounding sphere, capped at ``reach`` (farther walls are
-    not searched). Negative when the bounding sphere already crosses a wall."""
+    not searched). Negative when the bounding sphere already crosses a wall. (Planes and
+    meshes are two compiled functions, so that a scene without meshes does not compile the
+    facet search.)"""
+    gap = _plane_gaps(b_pos, b_rb, pl_p, pl_n, reach)
+    if me_motion.shape[0] > 0:
+        _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr,
+                   g_idx_off, g_idx, me_f0)
+    return gap
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _plane_gaps(b_pos, b_rb, pl_p, pl_n, reach):
+    """The planes' part of :func:`body_wall_gaps`."""
     nb = b_pos.shape[0]
     gap = np.full(nb, reach)
     for i in range(nb):
@@ -555,6 +591,14 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
             for k in range(3):
                 dc += (b_pos[i, k] - pl_p[w, k]) * pl_n[w, k]
             gap[i] = min(gap[i], dc - b_rb[i])
+    return gap
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr, g_idx_off,
+               g_idx, me_f0):
+    """The meshes' part of :func:`body_wall_gaps`: lowers ``gap`` in place."""
+    nb = b_pos.shape[0]
     for m in range(me_motion.shape[0]):
         mot = me_motion[m]
         lo = g_lo[m]
@@ -581,7 +625,6 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
                             f = g_idx[g_idx_off[m] + kk] + me_f0[m]
                             best2 = min(best2, _dist2_to_facet(bx, by, bz, fv, f))
             gap[i] = min(gap[i], math.sqrt(best2) - b_rb[i])
-    return gap
 
 
 @numba.njit(forceinline=True, error_model="numpy")

@@ -96,8 +96,8 @@ def phases(sim, calls: int) -> dict:
     def forces():
         k._forces(s.ctl_i, s.ctl_f, dt, s.si, s.sf, s.gptr, s.act, s.p_pos, s.p_rad, s.b_pos,
                   s.b_vel, s.b_omega, s.b_vp, s.b_wp, s.b_q, s.b_invm, s.b_req, s.m_state,
-                  s.pl_motion, s.me_motion, s.pl_p, s.pl_n, s.fv, s.f_edges, s.f_verts,
-                  s.e_verts, s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg, s.pn, s.pt,
+                  s.pl_motion, s.me_motion, s.pl_p, s.pl_n, *s._mesh_args(), s.pair_nlaw,
+                  s.pair_tlaw, s.pair_red, s.pair_dmg, s.pn, s.pt,
                   s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i, s.live, s.s_pa,
                   s.s_pb, s.s_kind, s.f_plane, s.f_motion)
 

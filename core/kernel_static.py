@@ -134,7 +134,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
         nz = pl_n[w, 2]
         d = (xa - pl_p[w, 0]) * nx + (ya - pl_p[w, 1]) * ny + (za - pl_p[w, 2]) * nz
         delta = ra - d
-    else:
+    elif fv is not None:  # None in a scene without meshes: this branch is not compiled
         f = si[s, B]
         mot = me_motion[si[s, WALL]]
         lx, ly, lz = to_reference(m_state, mot, xa, ya, za)

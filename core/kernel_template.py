@@ -186,7 +186,8 @@ def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts
                     nl += 1
             if nl == 0:
                 continue  # act is 0 for slots that were not live at the last step either
-            if si[s0, KIND] == FACET:
+            # e_verts is None in a scene without meshes: the facet check is not compiled
+            if e_verts is not None and si[s0, KIND] == FACET:
                 for q in range(nl):
                     s = idx[q]
                     if si[s, TOUCH] == 1 and si[s, FEAT] != 0:

@@ -889,7 +889,7 @@ class Simulation:
                 self.b_offmax, self.p_off, self.p_rad, self.p_pos,
                 self.m_kind, self.m_par, self.m_state, self.m_ref, self.m_extent,
                 self.pl_p0, self.pl_n0, self.pl_motion, self.pl_p, self.pl_n,
-                self.fv, self.f_edges, self.f_verts, self.e_verts, self.me_motion,
+                *self._mesh_args(), self.me_motion,
                 self.si, self.sf, self.gptr, self.act, self.bs_ptr, self.bs_idx, self.bs_sign,
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
@@ -897,6 +897,14 @@ class Simulation:
                 self.f_motion, self.b_rot, self.w_pairs, self.w_lim, self.b_wlim,
                 self.watch_reach, self.watch_reach > self.skin and len(self.pl_p) == 0
                 and len(self.me_motion) > 0)
+
+    def _mesh_args(self):
+        """The kernel's facet arrays (fv, f_edges, f_verts, e_verts), or four None without
+        meshes: Numba then leaves out the facet branches of the kernel (``fv is not None``),
+        which a scene of spheres, clumps and planes does not compile (docs/performance.md)."""
+        if len(self.me_motion) == 0:
+            return None, None, None, None
+        return self.fv, self.f_edges, self.f_verts, self.e_verts
 
     def prepare(self) -> None:
         """Check the set-up, choose dt, compile (or load) the kernel and build the lists."""

@@ -53,7 +53,13 @@ N_COEFFICIENTS = {"linear": 2, "quadratic": 3, "logarithmic": 2}
 _FORM, _A, _B, _C, _THRESHOLD, _CAP, _SCALE, _CLAMP = range(BLOCK)
 
 
-@numba.njit(cache=True, inline="always")
+# Not ``inline="always"``: evaluate calls it three times, and three Numba-IR copies made the
+# kernel's damage dispatch the largest small compile of a cold first run (LLVM still inlines).
+# The offsets are int64 values, not literals, so that it is compiled once, not three times.
+_O_BV, _O_BA, _O_BD = np.int64(0), np.int64(BLOCK), np.int64(2 * BLOCK)
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _quantity(pf, p, o):
     if pf <= p[o + _THRESHOLD]:
         return 0.0
@@ -88,7 +94,7 @@ def evaluate(pf, p):
     bv, ba, bd : float
         Bruise volume [mm^3], area [mm^2] and depth [mm].
     """
-    return _quantity(pf, p, 0), _quantity(pf, p, 8), _quantity(pf, p, 16)
+    return _quantity(pf, p, _O_BV), _quantity(pf, p, _O_BA), _quantity(pf, p, _O_BD)
 
 
 def evaluate_array(pf: ArrayLike, p: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -5,8 +5,9 @@ Rebuilt only when the largest displacement since the last build could close the 
 pebbles of each close body pair are then tested pairwise; pebble–plane candidates come from the
 planes' signed distances; pebble–facet candidates from a uniform grid over each mesh's facets,
 built once in the mesh's own (reference) frame. Everything here is Numba, compiled with
-``error_model="numpy"`` as the kernel is (``kernel_static``): Numba builds every overloaded
-helper (``min``, ``np.empty``, ...) once per set of compile flags.
+``error_model="numpy"`` and ``no_cfunc_wrapper=True`` as the kernel is (``kernel_static``):
+Numba builds every overloaded helper (``min``, ``np.empty``, ...) once per set of compile
+flags.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from producedem.core.trigeom import closest_on_triangle
 # literal (``docs/performance.md``, "First-call compile time").
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _grow_i(a, n):
     b = np.empty((max(2 * a.shape[0], n), a.shape[1]), dtype=a.dtype)
     # Element by element, not ``b[:len(a)] = a``: an array-to-slice assignment compiles Numba's
@@ -37,7 +38,7 @@ def _grow_i(a, n):
     return b
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _grow_1(a):
     """``a`` (1-d int64) copied into an array twice as long (element by element, as _grow_i)."""
     b = np.empty(2 * a.shape[0], dtype=np.int64)
@@ -46,7 +47,7 @@ def _grow_1(a):
     return b
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _sift(a, lo, root, n):
     """Move ``a[lo + root]`` down the max-heap ``a[lo:lo + n]`` to its place."""
     v = a[lo + root]
@@ -63,7 +64,7 @@ def _sift(a, lo, root, n):
     a[lo + root] = v
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _sort_i(a, lo, hi):
     """Sort ``a[lo:hi]`` (int64, distinct values) ascending in place: insertion sort for short
     runs, heapsort for long ones. Hand-written because Numba's ``np.sort`` (quicksort) and
@@ -87,7 +88,7 @@ def _sort_i(a, lo, hi):
         _sift(a, lo, numba.int64(0), end)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _dist2(x, i, y, j):
     """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
     d2 = 0.0
@@ -97,7 +98,7 @@ def _dist2(x, i, y, j):
     return d2
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def body_pairs(pos, rb, free, skin):
     """Pairs (i < j) of bodies whose bounding spheres are within ``skin`` [m], at least one
     of them free. Returns an (m, 2) int64 array ordered by i then by discovery."""
@@ -188,7 +189,7 @@ def body_pairs(pos, rb, free, skin):
     return res
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _dist2_to_facet(x, y, z, fv, f):
     """Squared distance [m^2] from (x, y, z) to facet ``f`` of ``fv`` (nf, 3, 3)."""
     px, py, pz, _code = closest_on_triangle(
@@ -197,7 +198,7 @@ def _dist2_to_facet(x, y, z, fv, f):
     return (x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def facet_grid(fv, cell):
     """Uniform grid over facets ``fv`` (nf, 3, 3) with cells of size ``cell`` [m].
 
@@ -262,7 +263,7 @@ def facet_grid(fv, cell):
     return out_lo, dims, cnt, idx
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     """Pebbles p0..p1-1 within ``p_rad + reach`` of ``centre``, ascending, into ``out``;
     returns how many."""
@@ -279,7 +280,7 @@ def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     return n
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     """Filter ``keep[:nk]`` (in place, order kept) to pebbles that reach the bounding box of
     pebbles ``other[:no]`` (each inflated by its radius) within their radius plus ``skin``."""
@@ -307,7 +308,7 @@ def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     return n
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _reserve(si, n):
     """``si`` with room for at least ``n`` rows (copied into a larger table if needed)."""
     if n <= si.shape[0]:
@@ -315,7 +316,7 @@ def _reserve(si, n):
     return _grow_i(si, n)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     """Every column of a new slot row (the table is allocated uninitialised)."""
     si[s, L.KIND] = kind
@@ -338,7 +339,7 @@ def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     si[s, L.NEW] = 0
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j, pr, group):
     """Slots of the pebble pairs of ``near_a[:na]`` x ``near_b[:nbb]`` within ``skin``, written
     from row ``ns``; returns the new row count, or -1 if ``si`` is full (grow it and call
@@ -381,7 +382,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     return si[:ns].copy(), np.zeros((ns, nf_cols)), gptr[:ng + 1].copy()
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _pair_plane_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
                       pl_p, pl_n, pl_mat, cap_hint):
     """Pebble-pair and pebble-plane slots of :func:`build_slots`: (table, group pointers, rows
@@ -461,7 +462,7 @@ def _pair_plane_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pai
     return si, gptr, ns, ng
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _facet_slots(si, gptr, ns, ng, b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin,
                  pair_of, ms, me_motion, me_mat, me_f0, fv, g_lo, g_dims, g_ptr_off, g_ptr,
                  g_idx_off, g_idx):
@@ -580,7 +581,7 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
     return gap
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _plane_gaps(b_pos, b_rb, pl_p, pl_n, reach):
     """The planes' part of :func:`body_wall_gaps`."""
     nb = b_pos.shape[0]
@@ -594,7 +595,7 @@ def _plane_gaps(b_pos, b_rb, pl_p, pl_n, reach):
     return gap
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr, g_idx_off,
                g_idx, me_f0):
     """The meshes' part of :func:`body_wall_gaps`: lowers ``gap`` in place."""
@@ -627,7 +628,7 @@ def _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_p
             gap[i] = min(gap[i], math.sqrt(best2) - b_rb[i])
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _order_key(si, s, out):
     """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body
     b, pebble a, pebble b), then planes by (body, plane, pebble), then facets by (mesh, body,
@@ -651,7 +652,7 @@ def _order_key(si, s, out):
         out[4] = si[s, L.B]
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _compare(x, y):
     for k in range(5):
         if x[k] < y[k]:
@@ -661,7 +662,7 @@ def _compare(x, y):
     return 0
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def transfer(old_i, old_f, new_i, new_f):
     """Copy contact state (ids, history, ledger rows) from old slots to the same new ones.
 
@@ -709,7 +710,7 @@ def transfer(old_i, old_f, new_i, new_f):
     return dn, dt, dsl, lost
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def body_slot_csr(si, nb):
     """For each body, the slots it takes part in (ascending) and its sign (+1 A, -1 B)."""
     ptr = np.zeros(nb + 1, dtype=np.int64)

@@ -61,7 +61,8 @@ def _locate(fn: Callable, what: str) -> tuple[str, str]:
 def _dispatch(fname: str, args: str, calls: Sequence[str], default: str) -> str:
     """``fname(which, args)`` calling ``calls[which]``; indices naming the same function share
     one branch (damage sets are one function with different parameters: one inlined copy)."""
-    lines = ["@numba.njit(forceinline=True, error_model='numpy')", f"def {fname}(which, {args}):"]
+    lines = ["@numba.njit(forceinline=True, error_model='numpy', no_cfunc_wrapper=True)",
+             f"def {fname}(which, {args}):"]
     branches: dict[str, list[int]] = {}
     for i, c in enumerate(calls):
         branches.setdefault(c, []).append(i)

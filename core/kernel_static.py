@@ -8,6 +8,12 @@ inf or nan, which the kernel's finiteness checks report, instead of raising): th
 parallel passes always ran so, as parfor gufuncs do, and one error model for the whole kernel
 keeps Numba from building every overloaded helper (``min``, ``np.empty``, ...) twice, once per
 set of compile flags (about 2 s of a cold first run, ``docs/performance.md``).
+
+Every one also has ``no_cfunc_wrapper=True`` (so have the broad phase's and the generated
+kernel's): the kernel's functions are called from Python or from each other, never through a C
+function pointer, and Numba otherwise generates, optimises and emits a C wrapper for each of
+them (2 s of a cold first run). The option is one more compile flag, so it is set on all of
+them or on none.
 """
 
 import math
@@ -56,7 +62,7 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _chunk(c, n):
     return (c * n) // NCHUNK, ((c + 1) * n) // NCHUNK
 
@@ -75,7 +81,7 @@ def _chunk(c, n):
 NCALL = 16
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _blocks(nt):
     """Parallel iterations for ``nt`` threads (``NCALL`` when not known): one per thread."""
     if nt < 1:
@@ -83,14 +89,14 @@ def _blocks(nt):
     return min(nt, NCHUNK)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _first(g, nb):
     """First chunk of block ``g`` of ``nb``, as uint64: the outer typing pass sees ``g`` as
     int64, the gufunc as uint64, and one type means one compile of the chunk function."""
     return numba.uint64((numba.int64(g) * NCHUNK) // nb)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
     """Overlap, normal (B -> A) and contact point of slot s at the current positions.
@@ -180,7 +186,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     return delta / rmin
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _start_contact(s, si, sf, t, step):
     # Stable, unique and independent of thread scheduling: creation step and slot.
     si[s, CID] = step * 16777216 + s
@@ -192,7 +198,7 @@ def _start_contact(s, si, sf, t, step):
         sf[s, k] = 0.0
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _end_contact(s, si):
     si[s, CID] = -1
     si[s, LAW] = 0
@@ -200,7 +206,7 @@ def _end_contact(s, si):
     si[s, ROW_B] = -1
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
+@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
                       f_plane, f_motion, nt=0):
@@ -214,7 +220,7 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
                                   f_motion)
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                               f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
                               s_kind, f_plane, f_motion):
@@ -260,7 +266,7 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         chunk_i[c, 0] = ws
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     """Edge/vertex contact already represented by a face/edge contact of the same pebble
     (``idx[:nl]``: the group's live slots, the only ones that can touch)."""
@@ -291,7 +297,7 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     return False
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
+@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
                 b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live,
                 nt=0):
@@ -304,7 +310,7 @@ def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad
                             b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live)
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
                         b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
                         chunk_i, live):
@@ -375,7 +381,7 @@ def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_p
         chunk_i[c, 3] = bad
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n):
     for m in range(m_kind.shape[0]):
         motion_state(m_kind[m], m_par[m], t, m_state[m])
@@ -392,7 +398,7 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
+@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
           b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax,
           p_off, p_pos, m_state, chunk_f, b_rot, nt=0):
@@ -406,7 +412,7 @@ def drift(dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_
                       p_pos, m_state, chunk_f, b_rot)
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_motion, b_pos,
                   b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos,
                   b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, b_rot):
@@ -519,7 +525,7 @@ def _drift_chunks(c0, c1, dt, h, gravity, b_invm, b_force, b_torque, b_mode, b_m
         chunk_f[c, 2] = second
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def wall_displacement(m_state, m_ref, m_extent):
     worst = 0.0
     for m in range(m_state.shape[0]):
@@ -536,14 +542,14 @@ def wall_displacement(m_state, m_ref, m_extent):
     return worst
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
     """Angle [rad] turned from orientation q0 to q."""
     rw, rx, ry, rz = qmul(q0w, -q0x, -q0y, -q0z, qw, qx, qy, qz)
     return 2.0 * math.asin(min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0))
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
                    m_state, m_ref, me_motion, meshes_only):
     """True when the candidate lists may have gone stale since the last rebuild.
@@ -588,7 +594,7 @@ def watch_violated(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wa
     return False
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _check_bodies(ctl_i, chunk_i):
     """False (and the error recorded) when gather_kick found a non-finite body."""
     for c in range(NCHUNK):

@@ -33,7 +33,7 @@ from producedem.core.kernel_static import (_blocks, _check_bodies, _chunk, _end_
 REASSIGN_MARGIN = 0.05
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', no_cfunc_wrapper=True)
 def _covers(l, k, red, cp, act, pp):
     """Whether acting contact ``l`` alone would suppress contact ``k`` (the strategy asked with
     the one-slot range ``l:l+1``)."""
@@ -44,7 +44,7 @@ def _covers(l, k, red, cp, act, pp):
     return not free
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', no_cfunc_wrapper=True)
 def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
     """Whether some touching suppressed contact is no longer covered by an acting contact at
     least about as deep (REASSIGN_MARGIN) that would suppress it: then the group's acting set
@@ -66,7 +66,7 @@ def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
     return False
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', no_cfunc_wrapper=True)
 def _swap_identity(g, l, si, sf):
     """Swap contact identity and history between slots ``g`` and ``l`` (same body pair): id,
     ledger rows, first-touch speed, creation time, law history and last step's tangential
@@ -85,7 +85,7 @@ def _swap_identity(g, l, si, sf):
         sf[l, col] = v
 
 
-@numba.njit(error_model='numpy')
+@numba.njit(error_model='numpy', no_cfunc_wrapper=True)
 def _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1):
     """Choose the group's acting contacts again, deepest first, and hand each new acting
     contact the identity of the nearest former acting contact that would suppress it.
@@ -148,7 +148,7 @@ def _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1):
             si[s, LAW] = 0
 
 
-@numba.njit(cache=True, parallel=True, error_model='numpy')
+@numba.njit(cache=True, parallel=True, error_model='numpy', no_cfunc_wrapper=True)
 def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                     live, nt=0):
     """All chunks in parallel through :func:`_contacts_groups_chunks` (``nt`` threads, see
@@ -159,7 +159,7 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                                 f_edges, f_verts, e_verts, pair_red, prd, t, step, live)
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t,
                             step, live):
     """Per body pair: facet de-duplication, contact start/end, inheritance, reduction.
@@ -239,7 +239,7 @@ def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts
                     _end_contact(s, si)
 
 
-@numba.njit(forceinline=True, error_model='numpy')
+@numba.njit(forceinline=True, error_model='numpy', no_cfunc_wrapper=True)
 def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
     if fn > l_f[row, L_PF]:
         l_f[row, L_PF] = fn
@@ -258,7 +258,7 @@ def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
         l_f[row, L_BD] = bd
 
 
-@numba.njit(cache=True, parallel=True, error_model='numpy')
+@numba.njit(cache=True, parallel=True, error_model='numpy', no_cfunc_wrapper=True)
 def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
@@ -275,7 +275,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                                 dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live)
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
@@ -440,7 +440,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         chunk_i[c, 2] = need
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _needs_rows(chunk_i):
     """Whether the last force pass found an acting contact above its damage threshold with no
     ledger row yet (counted per chunk), so the serial scan of every slot is skipped otherwise."""
@@ -450,7 +450,7 @@ def _needs_rows(chunk_i):
     return False
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ctl_i):
     """Give every acting contact above its damage threshold its ledger rows (sequential, so
     row numbers are deterministic). Idempotent; False when the ledger is too small."""
@@ -486,7 +486,7 @@ def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ct
     return True
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
@@ -536,7 +536,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     return True
 
 
-@numba.njit(cache=True, error_model='numpy')
+@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def advance(ctl_i, ctl_f, dt, gravity, skin,
             b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_invm, b_inertia, b_mode, b_motion,
             b_pos0,

@@ -27,7 +27,7 @@ from producedem.core.parameters import COMBINE_RULES
 HARMONIC = COMBINE_RULES["harmonic"]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def combine_row(rules, x, y, out):
     """``out[c]`` = rule ``rules[c]`` applied to ``x[c]`` and ``y[c]`` (pair-equivalent values
     of the two bodies, any unit): arithmetic ``(x + y)/2``, harmonic ``2 x y / (x + y)``
@@ -41,7 +41,7 @@ def combine_row(rules, x, y, out):
             out[c] = 0.5 * (a + b)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, no_cfunc_wrapper=True)
 def _slot_rows(si, s, b_mat, pl_mat, me_mat, pair_of, b_own):
     """Material pair, own row of body A and own row of body B (-1: none) of slot ``s``."""
     i = si[s, L.BODY_A]
@@ -52,7 +52,7 @@ def _slot_rows(si, s, b_mat, pl_mat, me_mat, pair_of, b_own):
     return pair_of[b_mat[i], m], b_own[i, m], -1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def pair_values(rule_n, rule_t, pn0, pt0, k, oa, ob, out_n, out_t):
     """Write into ``out_n``/``out_t`` the values of a body-body contact of material pair
     ``k`` whose bodies have own rows ``oa``/``ob`` (-1: none, the body then contributing the
@@ -63,7 +63,7 @@ def pair_values(rule_n, rule_t, pn0, pt0, k, oa, ob, out_n, out_t):
     combine_row(rule_t[k], pt0[xa], pt0[xb], out_t)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, no_cfunc_wrapper=True)
 def assign_rows(si, b_mat, pl_mat, me_mat, pair_of, b_own, rule_n, rule_t, pn0, pt0, prd0,
                 nlaw0, tlaw0, red0, dmg0):
     """Point every slot's ``PAIR`` at its parameter row and return the extended table.

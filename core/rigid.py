@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qmul(aw, ax, ay, az, bw, bx, by, bz):
     """Hamilton product ``a b``."""
     return (aw * bw - ax * bx - ay * by - az * bz,
@@ -21,7 +21,7 @@ def qmul(aw, ax, ay, az, bw, bx, by, bz):
             aw * bz + ax * by - ay * bx + az * bw)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qrot(w, x, y, z, vx, vy, vz):
     """Rotate ``v`` by the unit quaternion ``q`` (body -> world)."""
     # t = 2 q_vec x v ; v' = v + w t + q_vec x t
@@ -33,13 +33,13 @@ def qrot(w, x, y, z, vx, vy, vz):
             vz + w * tz + (x * ty - y * tx))
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qrot_inv(w, x, y, z, vx, vy, vz):
     """Rotate ``v`` by the conjugate of ``q`` (world -> body)."""
     return qrot(w, -x, -y, -z, vx, vy, vz)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
     # Exact flow of the split Hamiltonian pi_k^2 / (2 I_k): the body turns by phi about its
     # axis k and the body-frame angular momentum turns by -phi about the same axis.
@@ -63,7 +63,7 @@ def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
 _K0, _K1, _K2 = numba.int64(0), numba.int64(1), numba.int64(2)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def free_rotation(qw, qx, qy, qz, p0, p1, p2, i0, i1, i2, h):
     """Advance a free rigid body's orientation by ``h`` [s] (symplectic splitting).
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numba
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def closest_on_triangle(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
     """Closest point to p on triangle abc and its feature code."""
     abx = bx - ax

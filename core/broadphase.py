@@ -4,7 +4,10 @@ Rebuilt only when the largest displacement since the last build could close the 
 (``|dx_a| + |dx_b| > skin``). Body pairs come from a cell list over bounding spheres; the
 pebbles of each close body pair are then tested pairwise; pebble–plane candidates come from the
 planes' signed distances; pebble–facet candidates from a uniform grid over each mesh's facets,
-built once in the mesh's own (reference) frame. Everything here is Numba.
+built once in the mesh's own (reference) frame. Everything here is Numba, compiled with
+``error_model="numpy"`` and ``no_cfunc_wrapper=True`` as the kernel is (``kernel_static``):
+Numba builds every overloaded helper (``min``, ``np.empty``, ...) once per set of compile
+flags.
 """
 
 from __future__ import annotations
@@ -18,8 +21,13 @@ from producedem.core import layout as L
 from producedem.core.motion import to_reference
 from producedem.core.trigeom import closest_on_triangle
 
+# Integer constants passed to jitted helpers, and counters that start at a constant, are
+# written ``numba.int64(0)``: Numba types a bare constant as an integer literal (a counter too,
+# while type inference has not yet seen it change) and compiles the helper once more for each
+# literal (``docs/performance.md``, "First-call compile time").
 
-@numba.njit(cache=True)
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _grow_i(a, n):
     b = np.empty((max(2 * a.shape[0], n), a.shape[1]), dtype=a.dtype)
     # Element by element, not ``b[:len(a)] = a``: an array-to-slice assignment compiles Numba's
@@ -30,7 +38,57 @@ def _grow_i(a, n):
     return b
 
 
-@numba.njit(forceinline=True, _nrt=False)
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _grow_1(a):
+    """``a`` (1-d int64) copied into an array twice as long (element by element, as _grow_i)."""
+    b = np.empty(2 * a.shape[0], dtype=np.int64)
+    for i in range(a.shape[0]):
+        b[i] = a[i]
+    return b
+
+
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+def _sift(a, lo, root, n):
+    """Move ``a[lo + root]`` down the max-heap ``a[lo:lo + n]`` to its place."""
+    v = a[lo + root]
+    while True:
+        child = 2 * root + 1
+        if child >= n:
+            break
+        if child + 1 < n and a[lo + child + 1] > a[lo + child]:
+            child += 1
+        if a[lo + child] <= v:
+            break
+        a[lo + root] = a[lo + child]
+        root = child
+    a[lo + root] = v
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _sort_i(a, lo, hi):
+    """Sort ``a[lo:hi]`` (int64, distinct values) ascending in place: insertion sort for short
+    runs, heapsort for long ones. Hand-written because Numba's ``np.sort`` (quicksort) and
+    ``np.argsort(kind="mergesort")`` took 1.4 s of a cold first run to compile."""
+    n = hi - lo
+    if n <= 16:
+        for q in range(lo + 1, hi):
+            v = a[q]
+            j = q
+            while j > lo and a[j - 1] > v:
+                a[j] = a[j - 1]
+                j -= 1
+            a[j] = v
+        return
+    for root in range(n // 2 - 1, -1, -1):
+        _sift(a, lo, root, n)
+    for end in range(n - 1, 0, -1):
+        v = a[lo]
+        a[lo] = a[lo + end]
+        a[lo + end] = v
+        _sift(a, lo, numba.int64(0), end)
+
+
+@numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _dist2(x, i, y, j):
     """Squared distance [m^2] between row ``i`` of ``x`` and row ``j`` of ``y`` (n, 3)."""
     d2 = 0.0
@@ -40,7 +98,7 @@ def _dist2(x, i, y, j):
     return d2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def body_pairs(pos, rb, free, skin):
     """Pairs (i < j) of bodies whose bounding spheres are within ``skin`` [m], at least one
     of them free. Returns an (m, 2) int64 array ordered by i then by discovery."""
@@ -48,7 +106,7 @@ def body_pairs(pos, rb, free, skin):
     out = np.empty((max(16, 4 * nb), 2), dtype=np.int64)
     m = 0
     if nb < 2:
-        return out[:0]
+        return np.empty((0, 2), dtype=np.int64)
     rmax = 0.0
     lo = np.empty(3)
     hi = np.empty(3)
@@ -120,13 +178,24 @@ def body_pairs(pos, rb, free, skin):
                             out[m, 0] = i
                             out[m, 1] = j
                             m += 1
-    # Sort by (i, j) so the candidate order does not depend on the cell layout.
-    keys = out[:m, 0] * nb + out[:m, 1]
-    idx = np.argsort(keys, kind="mergesort")
-    return out[:m][idx]
+    # Sort by (i, j) so the candidate order does not depend on the cell layout. The pairs
+    # come in order of i (the outer loop) with distinct j, so only each i's run of j is sorted.
+    js = np.empty(m, dtype=np.int64)
+    for q in range(m):
+        js[q] = out[q, 1]
+    q0 = numba.int64(0)
+    for q in range(1, m + 1):
+        if q == m or out[q, 0] != out[q0, 0]:
+            _sort_i(js, q0, q)
+            q0 = q
+    res = np.empty((m, 2), dtype=np.int64)
+    for q in range(m):
+        res[q, 0] = out[q, 0]
+        res[q, 1] = js[q]
+    return res
 
 
-@numba.njit(forceinline=True, _nrt=False)
+@numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _dist2_to_facet(x, y, z, fv, f):
     """Squared distance [m^2] from (x, y, z) to facet ``f`` of ``fv`` (nf, 3, 3)."""
     px, py, pz, _code = closest_on_triangle(
@@ -135,7 +204,7 @@ def _dist2_to_facet(x, y, z, fv, f):
     return (x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def facet_grid(fv, cell):
     """Uniform grid over facets ``fv`` (nf, 3, 3) with cells of size ``cell`` [m].
 
@@ -200,7 +269,7 @@ def facet_grid(fv, cell):
     return out_lo, dims, cnt, idx
 
 
-@numba.njit(cache=True, _nrt=False)
+@numba.njit(cache=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     """Pebbles p0..p1-1 within ``p_rad + reach`` of ``centre``, ascending, into ``out``;
     returns how many."""
@@ -217,7 +286,7 @@ def _near_pebbles(p0, p1, p_pos, p_rad, centre, reach, out):
     return n
 
 
-@numba.njit(cache=True, _nrt=False)
+@numba.njit(cache=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     """Filter ``keep[:nk]`` (in place, order kept) to pebbles that reach the bounding box of
     pebbles ``other[:no]`` (each inflated by its radius) within their radius plus ``skin``."""
@@ -245,7 +314,7 @@ def _near_box(keep, nk, other, no, p_pos, p_rad, skin, box):
     return n
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _reserve(si, n):
     """``si`` with room for at least ``n`` rows (copied into a larger table if needed)."""
     if n <= si.shape[0]:
@@ -253,7 +322,7 @@ def _reserve(si, n):
     return _grow_i(si, n)
 
 
-@numba.njit(forceinline=True, _nrt=False)
+@numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     """Every column of a new slot row (the table is allocated uninitialised)."""
     si[s, L.KIND] = kind
@@ -276,7 +345,7 @@ def _put_slot(si, s, kind, a, b, body_a, body_b, wall, pair, group):
     si[s, L.NEW] = 0
 
 
-@numba.njit(cache=True, _nrt=False)
+@numba.njit(cache=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j, pr, group):
     """Slots of the pebble pairs of ``near_a[:na]`` x ``near_b[:nbb]`` within ``skin``, written
     from row ``ns``; returns the new row count, or -1 if ``si`` is full (grow it and call
@@ -290,12 +359,11 @@ def _pebble_pair_slots(si, ns, near_a, na, near_b, nbb, p_pos, p_rad, skin, i, j
             if _dist2(p_pos, pa, p_pos, pb) < lim * lim:
                 if ns >= si.shape[0]:
                     return -1
-                _put_slot(si, ns, L.PP, pa, pb, i, j, -1, pr, group)
+                _put_slot(si, ns, L.PP, pa, pb, i, j, numba.int64(-1), pr, group)
                 ns += 1
     return ns
 
 
-@numba.njit(cache=True)
 def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
                 pl_p, pl_n, pl_mat, ms, me_motion, me_mat, me_f0, me_f1, fv, g_lo, g_dims,
                 g_ptr_off, g_ptr, g_idx_off, g_idx, nf_cols, cap_hint=0):
@@ -303,16 +371,35 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
 
     ``pl_p``/``pl_n`` current plane points and normals; meshes are searched in their reference
     frame (``ms`` are the motion states, ``me_motion`` each mesh's motion index). Returns
-    (slot_i, slot_f, group_ptr, n_groups). Slots of a group are contiguous; within a group
-    pebble pairs are ordered by (a, b), facets by (pebble, facet).
+    (slot_i, slot_f, group_ptr). Slots of a group are contiguous; within a group pebble pairs
+    are ordered by (a, b), facets by (pebble, facet).
+
+    The pebble-pair and plane slots and the facet slots are two compiled functions called from
+    here, so that a scene without meshes never compiles the facet search (about 1.5 s of a
+    cold first run).
     """
+    si, gptr, ns, ng = _pair_plane_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin,
+                                         pairs, pair_of, pl_p, pl_n, pl_mat, cap_hint)
+    if me_motion.shape[0] > 0:
+        si, gptr, ns, ng = _facet_slots(si, gptr, ns, ng, b_pos, b_rb, b_free, b_mat, b_peb,
+                                        p_pos, p_rad, skin, pair_of, ms, me_motion, me_mat,
+                                        me_f0, fv, g_lo, g_dims, g_ptr_off, g_ptr, g_idx_off,
+                                        g_idx)
+    return si[:ns].copy(), np.zeros((ns, nf_cols)), gptr[:ng + 1].copy()
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _pair_plane_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pair_of,
+                      pl_p, pl_n, pl_mat, cap_hint):
+    """Pebble-pair and pebble-plane slots of :func:`build_slots`: (table, group pointers, rows
+    used, groups)."""
     nb = b_pos.shape[0]
     # the last build's size plus a margin: growing (copying) the table is what costs
     cap = max(64, 2 * pairs.shape[0] + 2 * nb, cap_hint)
     si = np.empty((cap, L.NI), dtype=np.int64)
     gptr = np.empty(max(64, pairs.shape[0] + nb + 1), dtype=np.int64)
-    ns = 0
-    ng = 0
+    ns = numba.int64(0)
+    ng = numba.int64(0)
     gptr[0] = 0
     # pebble pairs: only pebbles that can reach the other body's bounding sphere take part
     # (for two touching 375-pebble apples, a few dozen each instead of 375 x 375 tests)
@@ -349,9 +436,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
         if ns > start:
             ng += 1
             if ng + 1 >= gptr.shape[0]:
-                g2 = np.empty(2 * gptr.shape[0], dtype=np.int64)
-                g2[: gptr.shape[0]] = gptr
-                gptr = g2
+                gptr = _grow_1(gptr)
             gptr[ng] = ns
     # pebble-plane
     for i in range(nb):
@@ -373,15 +458,22 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 for k in range(3):
                     d += (p_pos[pa, k] - pl_p[w, k]) * pl_n[w, k]
                 if d < p_rad[pa] + skin:
-                    _put_slot(si, ns, L.PLANE, pa, w, i, -1, w, pr, ng)
+                    _put_slot(si, ns, L.PLANE, pa, w, i, numba.int64(-1), w, pr, ng)
                     ns += 1
             if ns > start:
                 ng += 1
                 if ng + 1 >= gptr.shape[0]:
-                    g2 = np.empty(2 * gptr.shape[0], dtype=np.int64)
-                    g2[: gptr.shape[0]] = gptr
-                    gptr = g2
+                    gptr = _grow_1(gptr)
                 gptr[ng] = ns
+    return si, gptr, ns, ng
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _facet_slots(si, gptr, ns, ng, b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin,
+                 pair_of, ms, me_motion, me_mat, me_f0, fv, g_lo, g_dims, g_ptr_off, g_ptr,
+                 g_idx_off, g_idx):
+    """Pebble-facet slots of :func:`build_slots`, appended from row ``ns`` and group ``ng``."""
+    nb = b_pos.shape[0]
     # pebble-facet: facets near the body's bounding sphere first, then its pebbles against
     # those facets only
     nfac = fv.shape[0]
@@ -414,7 +506,7 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                     or c0z >= dims[2]:
                 continue
             query += 1
-            ncand = 0
+            ncand = numba.int64(0)
             base = g_ptr_off[m]
             for x in range(max(c0x, 0), min(c1x, dims[0] - 1) + 1):
                 for y in range(max(c0y, 0), min(c1y, dims[1] - 1) + 1):
@@ -430,7 +522,8 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                                 ncand += 1
             if ncand == 0:
                 continue
-            cl = np.sort(cand[:ncand])
+            _sort_i(cand, numba.int64(0), ncand)
+            cl = cand
             for kk in range(ncand):
                 f = cl[kk]
                 ax = fv[f, 1, 0] - fv[f, 0, 0]
@@ -469,26 +562,34 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                 if nfound > 0:
                     si = _reserve(si, ns + nfound)
                 for kk in range(nfound):
-                    _put_slot(si, ns, L.FACET, pa, found[kk], i, -1, m, pr, ng)
+                    _put_slot(si, ns, L.FACET, pa, found[kk], i, numba.int64(-1), m, pr,
+                              ng)
                     ns += 1
             if ns > start:
                 ng += 1
                 if ng + 1 >= gptr.shape[0]:
-                    g2 = np.empty(2 * gptr.shape[0], dtype=np.int64)
-                    g2[: gptr.shape[0]] = gptr
-                    gptr = g2
+                    gptr = _grow_1(gptr)
                 gptr[ng] = ns
-    si = si[:ns].copy()
-    sf = np.zeros((ns, nf_cols))
-    return si, sf, gptr[: ng + 1].copy()
+    return si, gptr, ns, ng
 
 
-@numba.njit(cache=True)
 def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr,
                    g_idx_off, g_idx, me_f0, reach):
     """Each body's gap [m] to the nearest wall surface (planes and mesh facets, meshes in the
     motion states ``ms``) beyond its bounding sphere, capped at ``reach`` (farther walls are
-    not searched). Negative when the bounding sphere already crosses a wall."""
+    not searched). Negative when the bounding sphere already crosses a wall. (Planes and
+    meshes are two compiled functions, so that a scene without meshes does not compile the
+    facet search.)"""
+    gap = _plane_gaps(b_pos, b_rb, pl_p, pl_n, reach)
+    if me_motion.shape[0] > 0:
+        _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr,
+                   g_idx_off, g_idx, me_f0)
+    return gap
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _plane_gaps(b_pos, b_rb, pl_p, pl_n, reach):
+    """The planes' part of :func:`body_wall_gaps`."""
     nb = b_pos.shape[0]
     gap = np.full(nb, reach)
     for i in range(nb):
@@ -497,6 +598,14 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
             for k in range(3):
                 dc += (b_pos[i, k] - pl_p[w, k]) * pl_n[w, k]
             gap[i] = min(gap[i], dc - b_rb[i])
+    return gap
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_ptr, g_idx_off,
+               g_idx, me_f0):
+    """The meshes' part of :func:`body_wall_gaps`: lowers ``gap`` in place."""
+    nb = b_pos.shape[0]
     for m in range(me_motion.shape[0]):
         mot = me_motion[m]
         lo = g_lo[m]
@@ -523,10 +632,9 @@ def body_wall_gaps(b_pos, b_rb, pl_p, pl_n, ms, me_motion, fv, g_lo, g_dims, g_p
                             f = g_idx[g_idx_off[m] + kk] + me_f0[m]
                             best2 = min(best2, _dist2_to_facet(bx, by, bz, fv, f))
             gap[i] = min(gap[i], math.sqrt(best2) - b_rb[i])
-    return gap
 
 
-@numba.njit(forceinline=True, _nrt=False)
+@numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _order_key(si, s, out):
     """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body
     b, pebble a, pebble b), then planes by (body, plane, pebble), then facets by (mesh, body,
@@ -550,7 +658,7 @@ def _order_key(si, s, out):
         out[4] = si[s, L.B]
 
 
-@numba.njit(forceinline=True, _nrt=False)
+@numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _compare(x, y):
     for k in range(5):
         if x[k] < y[k]:
@@ -560,7 +668,7 @@ def _compare(x, y):
     return 0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def transfer(old_i, old_f, new_i, new_f):
     """Copy contact state (ids, history, ledger rows) from old slots to the same new ones.
 
@@ -582,7 +690,7 @@ def transfer(old_i, old_f, new_i, new_f):
     no = old_i.shape[0]
     nn = new_i.shape[0]
     lost = 0
-    j = 0
+    j = numba.int64(0)
     for o in range(no):
         if old_i[o, L.PREV] != 1:
             continue
@@ -608,7 +716,7 @@ def transfer(old_i, old_f, new_i, new_f):
     return dn, dt, dsl, lost
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def body_slot_csr(si, nb):
     """For each body, the slots it takes part in (ascending) and its sign (+1 A, -1 B)."""
     ptr = np.zeros(nb + 1, dtype=np.int64)

@@ -8,6 +8,12 @@ inf or nan, which the kernel's finiteness checks report, instead of raising): th
 parallel passes always ran so, as parfor gufuncs do, and one error model for the whole kernel
 keeps Numba from building every overloaded helper (``min``, ``np.empty``, ...) twice, once per
 set of compile flags (about 2 s of a cold first run, ``docs/performance.md``).
+
+Every one also has ``no_cfunc_wrapper=True`` (so have the broad phase's and the generated
+kernel's): the kernel's functions are called from Python or from each other, never through a C
+function pointer, and Numba otherwise generates, optimises and emits a C wrapper for each of
+them (2 s of a cold first run). The option is one more compile flag, so it is set on all of
+them or on none.
 """
 
 import math
@@ -57,7 +63,7 @@ from producedem.core.rigid import cos_sinc, free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _chunk(c, n):
     return (c * n) // NCHUNK, ((c + 1) * n) // NCHUNK
 
@@ -76,7 +82,7 @@ def _chunk(c, n):
 NCALL = 16
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _blocks(nt):
     """Parallel iterations for ``nt`` threads (``NCALL`` when not known): one per thread."""
     if nt < 1:
@@ -84,7 +90,7 @@ def _blocks(nt):
     return min(nt, NCHUNK)
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _first(g, nb):
     """First chunk of block ``g`` of ``nb``, as uint64: the outer typing pass sees ``g`` as
     int64, the gufunc as uint64, and one type means one compile of the chunk function."""
@@ -96,7 +102,7 @@ def _first(g, nb):
 LIVE_COST = 20
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _balanced(nb, n, chunk_i):
     """Chunk bounds of ``nb`` blocks of about equal work for the slot passes, from the
     touching slots each chunk had at the last force pass (``chunk_i[c, 4]``): touching slots
@@ -123,7 +129,7 @@ def _balanced(nb, n, chunk_i):
     return out
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
     """Overlap, normal (B -> A) and contact point of slot s at the current positions.
@@ -169,7 +175,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
         nz = pl_n[w, 2]
         d = (xa - pl_p[w, 0]) * nx + (ya - pl_p[w, 1]) * ny + (za - pl_p[w, 2]) * nz
         delta = ra - d
-    else:
+    elif fv is not None:  # None in a scene without meshes: this branch is not compiled
         f = si[s, B]
         mot = me_motion[si[s, WALL]]
         lx, ly, lz = to_reference(m_state, mot, xa, ya, za)
@@ -215,7 +221,7 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     return delta, rmin
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _start_contact(s, si, sf, t, step):
     # Stable, unique and independent of thread scheduling: creation step and slot.
     si[s, CID] = step * 16777216 + s
@@ -227,7 +233,7 @@ def _start_contact(s, si, sf, t, step):
         sf[s, k] = 0.0
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _end_contact(s, si):
     si[s, CID] = -1
     si[s, LAW] = 0
@@ -235,7 +241,7 @@ def _end_contact(s, si):
     si[s, ROW_B] = -1
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
     """Whether slot ``s``, apart at the last step, is still apart, from the compact columns
     alone: most pebble-pair candidates of a clump scene are within the skin but apart, and
@@ -262,7 +268,7 @@ def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_mot
     return False
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
+@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
                       f_plane, f_motion, nt=0):
@@ -277,7 +283,7 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
                                   f_motion)
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False)
+@numba.njit(cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                               f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
                               s_kind, f_plane, f_motion):
@@ -303,7 +309,7 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         chunk_i[c, 0] = ws
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False)
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     """Edge/vertex contact already represented by a face/edge contact of the same pebble
     (``idx[:nl]``: the group's live slots, the only ones that can touch)."""
@@ -334,7 +340,91 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     return False
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
+def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
+                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live,
+                nt=0):
+    """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`;
+    ``nt``: threads)."""
+    nb = _blocks(nt)
+    for g in numba.prange(nb):
+        _gather_kick_chunks(_first(g, nb), _first(g + 1, nb), h, gravity, si, sf,
+                            bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force, b_torque,
+                            b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live)
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
+                        b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
+                        chunk_i, live):
+    """Per-body sum of its contact forces and torques in a fixed order (no races), then the
+    closing half kick of free bodies (v += h (F/m + g), L += h torque; omega from L) and a
+    finiteness check (chunk_i[c, 3]: a non-finite body or -1)."""
+    nb = b_pos.shape[0]
+    for c in range(c0, c1):
+        lo, hi = _chunk(c, nb)
+        bad = -1
+        for i in range(lo, hi):
+            fx = 0.0
+            fy = 0.0
+            fz = 0.0
+            tx = 0.0
+            ty = 0.0
+            tz = 0.0
+            for k in range(bs_ptr[i], bs_ptr[i + 1]):
+                s = bs_idx[k]
+                if live[s] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
+                    g = bs_sign[k]
+                    gx = g * sf[s, FX]
+                    gy = g * sf[s, FY]
+                    gz = g * sf[s, FZ]
+                    if g > 0.0:
+                        p = si[s, A]
+                        r = -p_rad[p]
+                    else:
+                        p = si[s, B]
+                        r = p_rad[p]
+                    rx = p_pos[p, 0] + r * sf[s, NX] - b_pos[i, 0]
+                    ry = p_pos[p, 1] + r * sf[s, NY] - b_pos[i, 1]
+                    rz = p_pos[p, 2] + r * sf[s, NZ] - b_pos[i, 2]
+                    fx += gx
+                    fy += gy
+                    fz += gz
+                    tx += ry * gz - rz * gy
+                    ty += rz * gx - rx * gz
+                    tz += rx * gy - ry * gx
+            b_force[i, 0] = fx
+            b_force[i, 1] = fy
+            b_force[i, 2] = fz
+            b_torque[i, 0] = tx
+            b_torque[i, 1] = ty
+            b_torque[i, 2] = tz
+            if b_mode[i] != 0:
+                continue
+            b_vel[i, 0] += h * (fx * b_invm[i] + gravity[0])
+            b_vel[i, 1] += h * (fy * b_invm[i] + gravity[1])
+            b_vel[i, 2] += h * (fz * b_invm[i] + gravity[2])
+            b_L[i, 0] += h * tx
+            b_L[i, 1] += h * ty
+            b_L[i, 2] += h * tz
+            qw = b_q[i, 0]
+            qx = b_q[i, 1]
+            qy = b_q[i, 2]
+            qz = b_q[i, 3]
+            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
+            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
+                              p2 / b_inertia[i, 2])
+            b_omega[i, 0] = wx
+            b_omega[i, 1] = wy
+            b_omega[i, 2] = wz
+            if not (math.isfinite(b_vel[i, 0] + b_vel[i, 1] + b_vel[i, 2])
+                    and math.isfinite(b_pos[i, 0] + b_pos[i, 1] + b_pos[i, 2])
+                    and math.isfinite(wx + wy + wz)):
+                bad = i
+        chunk_i[c, 3] = bad
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n):
     for m in range(m_kind.shape[0]):
         motion_state(m_kind[m], m_par[m], t, m_state[m])
@@ -351,7 +441,7 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy")
+@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def bodies(gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm,
            b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp,
            b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state,
@@ -367,7 +457,7 @@ def bodies(gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, liv
                        chunk_i, b_rot)
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft,
                    live, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
                    b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
@@ -620,7 +710,7 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
             chunk_f[c, 3] = umax
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def wall_displacement(m_state, m_ref, m_extent):
     worst = 0.0
     for m in range(m_state.shape[0]):
@@ -637,14 +727,14 @@ def wall_displacement(m_state, m_ref, m_extent):
     return worst
 
 
-@numba.njit(forceinline=True, error_model="numpy")
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
     """Angle [rad] turned from orientation q0 to q."""
     rw, rx, ry, rz = qmul(q0w, -q0x, -q0y, -q0z, qw, qx, qy, qz)
     return 2.0 * math.asin(min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0))
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
                  m_state, m_ref, me_motion, meshes_only):
     """Slack [m] left before the candidate lists may go stale; negative when they may have.
@@ -703,7 +793,7 @@ def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall
     return margin
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _check_bodies(ctl_i, chunk_i):
     """False (and the error recorded) when the body pass found a non-finite body."""
     for c in range(NCHUNK):

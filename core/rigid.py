@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qmul(aw, ax, ay, az, bw, bx, by, bz):
     """Hamilton product ``a b``."""
     return (aw * bw - ax * bx - ay * by - az * bz,
@@ -21,7 +21,7 @@ def qmul(aw, ax, ay, az, bw, bx, by, bz):
             aw * bz + ax * by - ay * bx + az * bw)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qrot(w, x, y, z, vx, vy, vz):
     """Rotate ``v`` by the unit quaternion ``q`` (body -> world)."""
     # t = 2 q_vec x v ; v' = v + w t + q_vec x t
@@ -33,13 +33,13 @@ def qrot(w, x, y, z, vx, vy, vz):
             vz + w * tz + (x * ty - y * tx))
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qrot_inv(w, x, y, z, vx, vy, vz):
     """Rotate ``v`` by the conjugate of ``q`` (world -> body)."""
     return qrot(w, -x, -y, -z, vx, vy, vz)
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def cos_sinc(x2):
     """``cos(x)`` and ``sin(x) / x`` (1 at 0) from ``x2 = x * x``. Below x = 0.002 rad (a turn
     of 0.004 rad per step: 200 rad/s at dt = 2e-5 s) by their Taylor series to the x^4 term
@@ -51,7 +51,7 @@ def cos_sinc(x2):
     return math.cos(x), math.sin(x) / x
 
 
-@numba.njit(forceinline=True)
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
     # Exact flow of the split Hamiltonian pi_k^2 / (2 I_k): the body turns by phi about its
     # axis k and the body-frame angular momentum turns by -phi about the same axis.
@@ -71,7 +71,11 @@ def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
     return qw, qx, qy, qz, p0, p1, p2
 
 
-@numba.njit(forceinline=True)
+# The axis as an int64, not a literal: one compile of _axis_rotation instead of three.
+_K0, _K1, _K2 = numba.int64(0), numba.int64(1), numba.int64(2)
+
+
+@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def free_rotation(qw, qx, qy, qz, p0, p1, p2, i0, i1, i2, h):
     """Advance a free rigid body's orientation by ``h`` [s] (symplectic splitting).
 
@@ -80,11 +84,11 @@ def free_rotation(qw, qx, qy, qz, p0, p1, p2, i0, i1, i2, h):
     symplectic, exact for spheres. ``p`` is the angular momentum in the body frame, ``i`` the
     principal moments. Returns the new (q, p), q renormalised.
     """
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(2, h * p2 / i2, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
-    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K2, h * p2 / i2, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K1, 0.5 * h * p1 / i1, qw, qx, qy, qz, p0, p1, p2)
+    qw, qx, qy, qz, p0, p1, p2 = _axis_rotation(_K0, 0.5 * h * p0 / i0, qw, qx, qy, qz, p0, p1, p2)
     n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
     return qw / n, qx / n, qy / n, qz / n, p0, p1, p2
 

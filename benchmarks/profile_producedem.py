@@ -120,12 +120,13 @@ def phases(sim, calls: int) -> dict:
                       pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
                       s_kind, f_plane, f_motion, s_ft)
 
+    motion, pos0, q0 = s._kinematic_args()
     body_args = (s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign, s.s_ft, s.live, s.b_invm, s.b_force,
-                 s.b_torque, s.b_mode, s.b_motion, s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega,
-                 s.b_vp, s.b_wp, s.b_inertia, s.b_pos0, s.b_q0, s.b_peb, s.b_ref_pos,
+                 s.b_torque, s.b_mode, motion, s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega,
+                 s.b_vp, s.b_wp, s.b_inertia, pos0, q0, s.b_peb, s.b_ref_pos,
                  s.b_ref_q, s.b_offmax, s.p_off, s.p_pos, s.m_state, s.chunk_f, s.chunk_i,
                  s.b_rot, nt)
-    force_args = (s.ctl_i, s.ctl_f, s.dt, s.si, s.sf, s.gptr, s.act, s.p_pos, s.p_rad,
+    force_args = (s.ctl_i, s.ctl_f, s.dt, s.si, s.sf, s._group_args(), s.act, s.p_pos, s.p_rad,
                   s.b_pos, s.b_vel, s.b_omega, s.b_vp, s.b_wp, s.b_q, s.b_invm, s.b_req,
                   s.m_state, s.pl_motion, s.me_motion, s.pl_p, s.pl_n, *s._mesh_args(),
                   s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg,

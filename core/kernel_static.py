@@ -622,6 +622,10 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
                 b_wp[i, 0] = wpx
                 b_wp[i, 1] = wpy
                 b_wp[i, 2] = wpz
+            elif b_motion is None:
+                # no kinematic body in the scene (their branch is then not compiled): fixed
+                b_rot[i] = 0.0
+                continue
             elif mode == 2:
                 ms = m_state[b_motion[i]]
                 x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[i, 0] - ms[7],

@@ -263,7 +263,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, nt=0):
+                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt=0):
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
     nb = _blocks(nt)
@@ -274,7 +274,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
                                 dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_ft, s_pa,
-                                s_pb, s_kind, f_plane, f_motion)
+                                s_pb, s_kind, f_plane, f_motion, gptr)
 
 
 @numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
@@ -282,10 +282,11 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
                             pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live,
-                            s_ft, s_pa, s_pb, s_kind, f_plane, f_motion):
+                            s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, gptr):
     """Contact start and end (without groups), forces, energies and the ledger of every live
-    slot. Without groups (single spheres and planes) each slot's geometry is computed here
-    first, as ``contacts_geometry`` would, so its rows are read once a step."""
+    slot. Without groups (single spheres and planes; ``gptr`` is None then, and the geometry
+    code is compiled only for such kernels) each slot's geometry is computed here first, as
+    ``contacts_geometry`` would, so its rows are read once a step."""
     n = si.shape[0]
     for c in range(c0, c1):
         lo, hi = _chunk(c, n)
@@ -295,7 +296,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         worst = 0.0
         ws = -1
         for s in range(lo, hi):
-            if not grouped:
+            if gptr is None:
                 if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane,
                              f_motion):
                     continue
@@ -478,7 +479,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         chunk_i[c, 1] = bad
         chunk_i[c, 2] = need
         chunk_i[c, 4] = nlive
-        if not grouped:
+        if gptr is None:
             chunk_f[c, 0] = worst
             chunk_i[c, 0] = ws
 
@@ -544,7 +545,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     nt = ctl_i[C_FLAGS] // FLAG_THREADS
     # With clumps or meshes every slot's geometry must be known before the groups pass; without
     # them the force pass computes it (one pass over the rows instead of two).
-    if grouped:
+    if gptr is not None:  # (None without groups: the branch is not compiled then)
         contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                           me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
                           f_plane, f_motion, nt)
@@ -554,7 +555,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, nt)
+                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt)
     worst = 0.0
     ws = -1
     bad = -1

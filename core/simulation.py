@@ -887,19 +887,35 @@ class Simulation:
         return (self.ctl_i, self.ctl_f, self.dt, self.gravity, self.skin,
                 self.b_pos, self.b_vel, self.b_q, self.b_L, self.b_omega, self.b_vp, self.b_wp,
                 self.b_invm,
-                self.b_inertia, self.b_mode, self.b_motion, self.b_pos0, self.b_q0, self.b_req,
+                self.b_inertia, self.b_mode, *self._kinematic_args(), self.b_req,
                 self.b_peb, self.b_force, self.b_torque, self.b_ref_pos, self.b_ref_q,
                 self.b_offmax, self.p_off, self.p_rad, self.p_pos,
                 self.m_kind, self.m_par, self.m_state, self.m_ref, self.m_extent,
                 self.pl_p0, self.pl_n0, self.pl_motion, self.pl_p, self.pl_n,
                 *self._mesh_args(), self.me_motion,
-                self.si, self.sf, self.gptr, self.act, self.bs_ptr, self.bs_idx, self.bs_sign,
+                self.si, self.sf, self._group_args(), self.act, self.bs_ptr, self.bs_idx,
+                self.bs_sign,
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
                 self.chunk_i, self.live, self.s_pa, self.s_pb, self.s_kind, self.f_plane,
                 self.f_motion, self.s_ft, self.b_rot, self.w_pairs, self.w_lim, self.b_wlim,
                 self.watch_reach, self.watch_reach > self.skin and len(self.pl_p) == 0
                 and len(self.me_motion) > 0)
+
+    def _kinematic_args(self):
+        """The kinematic bodies' motion index, reference position and orientation, or three
+        None when no body is kinematic: the body pass is then compiled without their branch."""
+        if not np.any(self.b_mode == MODES["kinematic"]):
+            return None, None, None
+        return self.b_motion, self.b_pos0, self.b_q0
+
+    def _group_args(self):
+        """The group pointers, or None for a scene without clumps or meshes: the kernel is then
+        compiled without the geometry and groups passes (its force pass computes the
+        geometry), and a clump scene without that fused path."""
+        if not int(self.ctl_i[L.C_FLAGS]) & L.FLAG_GROUPED:
+            return None
+        return self.gptr
 
     def _mesh_args(self):
         """The kernel's facet arrays (fv, f_edges, f_verts, e_verts), or four None without

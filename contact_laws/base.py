@@ -3,6 +3,9 @@
 The step kernel is generated for the laws a simulation uses (see ``producedem.core``); it imports
 each law's functions by module and name and inlines them. A law's functions must therefore be
 module-level ``numba.njit`` functions (``inline="always"`` recommended) in an importable module.
+They must not allocate (no ``np.empty``, no array expressions that build a new array): the
+kernel calls them from functions compiled without Numba's reference counting (``_nrt=False``,
+docs/core.md), and Numba refuses to compile a law that needs it there.
 
 Normal law function signatures (all floats SI; ``p`` and ``h`` are float64 1-D arrays)::
 

@@ -102,31 +102,30 @@ def _first(g, nb):
 LIVE_COST = 20
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
-def _balanced(nb, n, chunk_i):
-    """Chunk bounds of ``nb`` blocks of about equal work for the slot passes, from the
-    touching slots each chunk had at the last force pass (``chunk_i[c, 4]``): touching slots
-    gather where the bodies have landed, and equal slot ranges left one thread with most of
-    the work. Block ``g`` runs chunks ``out[g]:out[g+1]`` (uint64, see :func:`_first`)."""
-    out = np.empty(nb + 1, dtype=np.uint64)
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+def _balanced(g, nb, n, chunk_i):
+    """First chunk of block ``g`` of ``nb`` blocks of about equal work for the slot passes, from
+    the touching slots each chunk had at the last force pass (``chunk_i[c, 4]``): touching
+    slots gather where the bodies have landed, and equal slot ranges left one thread with most
+    of the work. Block ``g`` runs chunks ``_balanced(g):_balanced(g + 1)`` (uint64, see
+    :func:`_first`); each parallel iteration computes its own two bounds (64 additions), so
+    nothing is allocated."""
+    gg = numba.int64(g)
+    if gg <= 0:
+        return numba.uint64(0)
+    if gg >= nb:
+        return numba.uint64(NCHUNK)
     total = 0
     for c in range(NCHUNK):
         lo, hi = _chunk(c, n)
         total += hi - lo + LIVE_COST * chunk_i[c, 4]
-    out[0] = 0
-    g = 1
     acc = 0
     for c in range(NCHUNK):
         lo, hi = _chunk(c, n)
         acc += hi - lo + LIVE_COST * chunk_i[c, 4]
-        while g < nb and acc * nb >= g * total:
-            out[g] = c + 1
-            g += 1
-    while g < nb:
-        out[g] = NCHUNK
-        g += 1
-    out[nb] = NCHUNK
-    return out
+        if acc * nb >= gg * total:
+            return numba.uint64(c + 1)
+    return numba.uint64(NCHUNK)
 
 
 @numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
@@ -275,9 +274,10 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
     """All chunks, in parallel, through :func:`_contacts_geometry_chunks` (see :data:`NCALL`;
     ``nt``: threads)."""
     nb = _blocks(nt)
-    blk = _balanced(nb, si.shape[0], chunk_i)
+    n = si.shape[0]
     for g in numba.prange(nb):
-        _contacts_geometry_chunks(blk[g], blk[g + 1], si, sf, p_pos,
+        _contacts_geometry_chunks(_balanced(g, nb, n, chunk_i), _balanced(g + 1, nb, n, chunk_i),
+                                  si, sf, p_pos,
                                   p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
                                   m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane,
                                   f_motion)
@@ -740,7 +740,7 @@ def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
-                 m_state, m_ref, me_motion, meshes_only):
+                 m_state, m_ref, me_motion, meshes_only, fv):
     """Slack [m] left before the candidate lists may go stale; negative when they may have.
 
     Bodies ``i``, ``j`` of a watched pair can have closed at most
@@ -781,6 +781,8 @@ def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall
             margin = min(margin, slack)
             continue
         if not meshes_only:
+            return slack
+        if fv is None:  # (no meshes: this part is not compiled)
             return slack
         for m in range(me_motion.shape[0]):
             mot = me_motion[m]

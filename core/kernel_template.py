@@ -267,9 +267,10 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
     nb = _blocks(nt)
-    blk = _balanced(nb, si.shape[0], chunk_i)
+    n = si.shape[0]
     for g in numba.prange(nb):
-        _contacts_forces_chunks(blk[g], blk[g + 1], grouped, damage,
+        _contacts_forces_chunks(_balanced(g, nb, n, chunk_i), _balanced(g + 1, nb, n, chunk_i),
+                                grouped, damage,
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
@@ -693,7 +694,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             if d1 + d2 <= far_lim:
                 budget = watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim,
                                       b_wlim, wall_disp, m_state, m_ref, me_motion,
-                                      meshes_only)
+                                      meshes_only, fv)
             if d1 + d2 > far_lim or budget < 0.0:
                 ctl_i[C_STATUS] = ST_REBUILD
                 return

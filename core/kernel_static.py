@@ -267,6 +267,22 @@ def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_mot
     return False
 
 
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+def _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
+                   m_state, live, s_kind, s_pa, s_pb, f_plane, f_motion, worst, ws):
+    """Geometry of slot ``s`` unless :func:`_rejected`; ``live[s]`` becomes 1 when it touches.
+    Returns the chunk's largest relative overlap and its slot, updated with this one."""
+    if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
+        return worst, ws
+    delta, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
+                            me_motion, m_state)
+    if si[s, VALID] == 1:
+        live[s] = 1
+        if delta > worst * rmin:  # (the division only for a new worst)
+            return delta / rmin, s
+    return worst, ws
+
+
 @numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
@@ -296,15 +312,9 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         worst = 0.0
         ws = -1
         for s in range(lo, hi):
-            if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
-                continue
-            delta, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
-                                    f_verts, me_motion, m_state)
-            if si[s, VALID] == 1:
-                live[s] = 1
-                if delta > worst * rmin:  # (the division only for a new worst)
-                    worst = delta / rmin
-                    ws = s
+            worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
+                                       f_verts, me_motion, m_state, live, s_kind, s_pa, s_pb,
+                                       f_plane, f_motion, worst, ws)
         chunk_f[c, 0] = worst
         chunk_i[c, 0] = ws
 
@@ -338,90 +348,6 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
             if ft2 == 2 and fid2 == fid and s2 < s:
                 return True
     return False
-
-
-@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
-def gather_kick(h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force,
-                b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live,
-                nt=0):
-    """All chunks, in parallel, through :func:`_gather_kick_chunks` (see :data:`NCALL`;
-    ``nt``: threads)."""
-    nb = _blocks(nt)
-    for g in numba.prange(nb):
-        _gather_kick_chunks(_first(g, nb), _first(g + 1, nb), h, gravity, si, sf,
-                            bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad, b_force, b_torque,
-                            b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia, chunk_i, live)
-
-
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
-def _gather_kick_chunks(c0, c1, h, gravity, si, sf, bs_ptr, bs_idx, bs_sign, b_pos, p_pos, p_rad,
-                        b_force, b_torque, b_mode, b_vel, b_L, b_omega, b_q, b_invm, b_inertia,
-                        chunk_i, live):
-    """Per-body sum of its contact forces and torques in a fixed order (no races), then the
-    closing half kick of free bodies (v += h (F/m + g), L += h torque; omega from L) and a
-    finiteness check (chunk_i[c, 3]: a non-finite body or -1)."""
-    nb = b_pos.shape[0]
-    for c in range(c0, c1):
-        lo, hi = _chunk(c, nb)
-        bad = -1
-        for i in range(lo, hi):
-            fx = 0.0
-            fy = 0.0
-            fz = 0.0
-            tx = 0.0
-            ty = 0.0
-            tz = 0.0
-            for k in range(bs_ptr[i], bs_ptr[i + 1]):
-                s = bs_idx[k]
-                if live[s] == 1 and si[s, VALID] == 1 and si[s, LAW] == 1:
-                    g = bs_sign[k]
-                    gx = g * sf[s, FX]
-                    gy = g * sf[s, FY]
-                    gz = g * sf[s, FZ]
-                    if g > 0.0:
-                        p = si[s, A]
-                        r = -p_rad[p]
-                    else:
-                        p = si[s, B]
-                        r = p_rad[p]
-                    rx = p_pos[p, 0] + r * sf[s, NX] - b_pos[i, 0]
-                    ry = p_pos[p, 1] + r * sf[s, NY] - b_pos[i, 1]
-                    rz = p_pos[p, 2] + r * sf[s, NZ] - b_pos[i, 2]
-                    fx += gx
-                    fy += gy
-                    fz += gz
-                    tx += ry * gz - rz * gy
-                    ty += rz * gx - rx * gz
-                    tz += rx * gy - ry * gx
-            b_force[i, 0] = fx
-            b_force[i, 1] = fy
-            b_force[i, 2] = fz
-            b_torque[i, 0] = tx
-            b_torque[i, 1] = ty
-            b_torque[i, 2] = tz
-            if b_mode[i] != 0:
-                continue
-            b_vel[i, 0] += h * (fx * b_invm[i] + gravity[0])
-            b_vel[i, 1] += h * (fy * b_invm[i] + gravity[1])
-            b_vel[i, 2] += h * (fz * b_invm[i] + gravity[2])
-            b_L[i, 0] += h * tx
-            b_L[i, 1] += h * ty
-            b_L[i, 2] += h * tz
-            qw = b_q[i, 0]
-            qx = b_q[i, 1]
-            qy = b_q[i, 2]
-            qz = b_q[i, 3]
-            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1], b_L[i, 2])
-            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0], p1 / b_inertia[i, 1],
-                              p2 / b_inertia[i, 2])
-            b_omega[i, 0] = wx
-            b_omega[i, 1] = wy
-            b_omega[i, 2] = wz
-            if not (math.isfinite(b_vel[i, 0] + b_vel[i, 1] + b_vel[i, 2])
-                    and math.isfinite(b_pos[i, 0] + b_pos[i, 1] + b_pos[i, 2])
-                    and math.isfinite(wx + wy + wz)):
-                bad = i
-        chunk_i[c, 3] = bad
 
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)

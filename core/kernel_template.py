@@ -23,7 +23,7 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.kernel_static import (_balanced, _blocks, _check_bodies, _chunk, _end_contact,
-    _facet_rejected, _first, _geometry, _rejected, _start_contact, bodies, contacts_geometry,
+    _facet_rejected, _first, _slot_geometry, _start_contact, bodies, contacts_geometry,
     update_walls, wall_displacement, watch_margin)
 
 
@@ -298,16 +298,9 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
         ws = -1
         for s in range(lo, hi):
             if gptr is None:
-                if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane,
-                             f_motion):
-                    continue
-                dg, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
-                                     f_verts, me_motion, m_state)
-                if si[s, VALID] == 1:
-                    live[s] = 1
-                    if dg > worst * rmin:  # (the division only for a new worst)
-                        worst = dg / rmin
-                        ws = s
+                worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv,
+                                           f_edges, f_verts, me_motion, m_state, live, s_kind,
+                                           s_pa, s_pb, f_plane, f_motion, worst, ws)
             if live[s] == 0:
                 continue  # was and is separated: its force columns are already zero
             if not grouped:

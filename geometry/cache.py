@@ -2,7 +2,7 @@
 
 Templates live in ``platformdirs.user_cache_dir("producedem")/clumps/<key>.npz`` (or
 ``$PRODUCEDEM_CACHE_DIR/clumps/`` when that variable is set), never in the repository. The key
-is a SHA-256 of the mesh's vertices and faces (as float64/int64 bytes) and of the sorted build
+is a SHA-256 of the mesh's vertices (on a 1 nm grid) and faces and of the sorted build
 settings, including the builder version, so a change of any of them builds anew.
 
 A few templates also ship with the package, in ``geometry/templates/`` (read only): the
@@ -10,8 +10,8 @@ built-in apple shapes of seeds 0 and 1 at the default build settings, which the 
 the pendulum use by default. :func:`load` falls back to them when the user cache has no entry,
 so a first run on a new machine skips a few seconds of building and of compiling the builder's
 Numba kernels (``docs/performance.md``). They are ordinary cache entries under the same keys; a
-mesh that comes out different by one bit (another BLAS, another builder version) simply misses
-them and is built. ``python -m producedem.geometry.cache`` rebuilds them.
+mesh that differs by more than rounding (another shape recipe, another builder version) simply
+misses them and is built. ``python -m producedem.geometry.cache`` rebuilds them.
 """
 
 from __future__ import annotations
@@ -43,10 +43,20 @@ def cache_dir() -> Path:
     return base / "clumps"
 
 
+#: Vertices are hashed on this grid [m]. The same recipe gives vertices a few ulps apart on
+#: different CPUs (numpy's vectorised sin/cos/arccos and the BLAS differ between AVX2 and
+#: AVX-512 machines): hashing the raw float bytes made the shipped templates miss on every
+#: machine but the one that built them, and each first run compiled the builder. On a 1 nm
+#: grid a coordinate ulps apart lands in another cell with odds of about 1e-7.
+KEY_GRID = 1e-9
+
+
 def mesh_key(mesh: trimesh.Trimesh, settings: dict) -> str:
-    """Hex digest identifying a mesh and build settings."""
+    """Hex digest identifying a mesh (its vertices on a :data:`KEY_GRID` grid, its faces) and
+    build settings."""
     h = hashlib.sha256()
-    h.update(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
+    v = np.asarray(mesh.vertices, dtype=np.float64)
+    h.update(np.ascontiguousarray(np.rint(v / KEY_GRID), dtype=np.int64).tobytes())
     h.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
     h.update(json.dumps({**settings, "builder_version": BUILDER_VERSION},
                         sort_keys=True, default=str).encode())

@@ -134,6 +134,37 @@ def test_cache_is_reused_and_keyed_by_settings(cache_tmp):
     assert len(list(cache_tmp.glob("*.npz"))) == 3
 
 
+def test_cache_key_ignores_rounding_but_not_shape():
+    """The same recipe gives vertices some ulps apart on another CPU (numpy's SIMD sin/cos,
+    the BLAS): the key must not see that, or shipped templates miss everywhere else."""
+    from producedem.geometry.cache import mesh_key
+
+    mesh = shape("apple", seed=0)
+    settings = {"max_pebbles": 375}
+    key = mesh_key(mesh, settings)
+    jittered = mesh.copy()
+    v = np.asarray(mesh.vertices)
+    rng = np.random.default_rng(0)
+    jittered.vertices = v + rng.choice([-4, 4], size=v.shape) * np.spacing(v)
+    assert not np.array_equal(jittered.vertices, mesh.vertices)
+    assert mesh_key(jittered, settings) == key
+    moved = mesh.copy()
+    moved.vertices = v + np.array([1e-7, 0.0, 0.0])  # 0.1 um: another mesh
+    assert mesh_key(moved, settings) != key
+    assert mesh_key(mesh, {"max_pebbles": 374}) != key
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_shipped_templates_are_found_with_an_empty_cache(seed, cache_tmp):
+    """The drop test's default apples load from geometry/templates/ on a new machine (no build,
+    no compile of the builder); a miss here means the recipe or the builder changed without
+    ``python -m producedem.geometry.cache`` being run."""
+    clump = build_clump(shape("apple", seed=seed), max_pebbles=375)
+    assert clump.settings["cache"] == "hit"
+    assert len(clump.radii) == 375
+    assert not list(cache_tmp.glob("*.npz"))
+
+
 def test_fewer_pebbles_lower_fidelity_and_tolerance_stops_early(cache_tmp):
     mesh = shape("apple", seed=2, subdivisions=3)
     few = build_clump(mesh, max_pebbles=10, resolution=40, use_cache=False)

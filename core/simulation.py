@@ -17,7 +17,7 @@ import numba
 import numpy as np
 
 from producedem.core import broadphase as bp
-from producedem.core import codegen, pair_rows
+from producedem.core import codegen, pair_rows, precompile
 from producedem.core import layout as L
 from producedem.core.body_parameters import (
     BodyParameters,
@@ -533,8 +533,16 @@ class Simulation:
         self._kernel.update_walls(0.0, self.m_kind, self.m_par, self.m_state, self.pl_p0,
                                   self.pl_n0, self.pl_motion, self.pl_p, self.pl_n)
         self.p_pos = self._pebble_positions()
+        # A cold first run: the force pass compiles in a second process while this one builds
+        # the lists (compiling the broad phase) and compiles the body pass and the rest that
+        # advance calls (core/precompile.py).
+        child = precompile.start(self._kernel, self._placeholder_args()) \
+            if precompile.enabled() else None
         self.si = None
         self._rebuild()
+        if child is not None:
+            precompile.compile_here(self._kernel, self._args())
+            precompile.wait(child)
         self.timings["compile"] += _time.perf_counter() - t0
         self._ready = True
 
@@ -877,6 +885,20 @@ class Simulation:
         # force and torques per slot for the gather pass, written by the force pass for every
         # live slot before it is read (zero for the others)
         self.s_ft = np.zeros((len(si), 9))
+
+    def _placeholder_args(self) -> tuple:
+        """``advance``'s arguments before the first rebuild, for their types only: the slot
+        arrays empty (made as :meth:`_rebuild` makes them), the body pass's and the watch's
+        arrays None (the force pass, compiled from these types, does not take them)."""
+        self.si = np.zeros((0, L.NI), dtype=np.int64)
+        self.sf = np.zeros((0, L.NF_BASE + self._hist_width()))
+        self.gptr = np.zeros(1, dtype=np.int64)
+        self.act = np.zeros(0, dtype=np.int64)
+        self._compact_slots()
+        for name in ("bs_ptr", "bs_idx", "bs_sign", "b_ref_pos", "b_ref_q", "m_ref", "w_pairs",
+                     "w_lim", "b_wlim"):
+            setattr(self, name, None)
+        return self._args()
 
     def _hist_width(self) -> int:
         return max([x.history_size for x in self._nlaws] + [0]) + \

@@ -14,8 +14,10 @@ dispatcher ended up with (more than one means it was compiled more than once).
     python benchmarks/compile_time.py --top 40 --json out.json
     python benchmarks/compile_time.py --representation sphere
 
-Compilation is single-threaded, so CPU time and wall time agree on a quiet machine; CPU time is
-what is compared when the machine is shared.
+Numba compiles on one thread, but a cold first run compiles the force pass in a second
+process meanwhile (``core/precompile.py``; ``PRODUCEDEM_PRECOMPILE=0`` turns it off): the
+whole-process CPU time includes that child, the wall time is what a user waits, and the
+per-function table shows the main process's compiles only.
 """
 
 from __future__ import annotations
@@ -107,8 +109,11 @@ def _child(args: argparse.Namespace) -> dict:
 
     from numba.core.registry import CPUDispatcher
     for obj in gc.get_objects():
-        if isinstance(obj, CPUDispatcher):
-            hits += sum(obj._cache_hits.values())
+        try:
+            if isinstance(obj, CPUDispatcher):
+                hits += sum(obj._cache_hits.values())
+        except ReferenceError:  # a dead weak proxy among the objects
+            continue
     return {
         "import_numba": t_numba - t_start,
         "import_producedem": t_import - t_numba,

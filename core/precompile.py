@@ -87,13 +87,19 @@ def signature(kernel, name: str, advance_args: tuple, overrides: dict | None = N
 
 
 def _cached(dispatcher, sig) -> bool:
-    """Whether ``dispatcher`` has ``sig`` compiled in this process or in its on-disk cache."""
+    """Whether ``dispatcher`` has ``sig`` compiled in this process or an entry for it in its
+    on-disk cache index (read, not loaded: loading the object code only to look would cost
+    as much as the later real load). True too when the function has no disk cache, since a
+    child's compile could not reach this process then."""
     if sig in dispatcher.overloads:
         return True
     cache = getattr(dispatcher, "_cache", None)
+    if cache is None or not getattr(cache, "_enabled", True):
+        return True
     try:
-        return cache is not None and cache.load_overload(sig, dispatcher.targetctx) is not None
-    except Exception:  # an unreadable cache entry: Numba will compile anyway
+        key = cache._index_key(sig, dispatcher.targetctx.codegen())
+        return key in cache._cache_file._load_index()
+    except Exception:  # Numba's cache internals changed: assume missing (a child compiles)
         return False
 
 

@@ -2,12 +2,51 @@
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import platform
 import sys
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 
 import producedem
+
+#: Folders of the source tree that are not part of the code a run executes.
+_NOT_CODE = {"tests", "benchmarks", "docs", "examples", "__pycache__"}
+
+
+def _code_files(root: Path):
+    """The package's Python files (in folders that are packages, so a virtual environment or
+    an output folder inside a source checkout is not read) and its shipped clump templates."""
+    for path in sorted(root.iterdir()):
+        if path.is_file() and path.suffix == ".py":
+            yield path
+        elif path.is_dir() and path.name not in _NOT_CODE:
+            if (path / "__init__.py").is_file():
+                yield from _code_files(path)
+            elif path.name == "templates":
+                yield from sorted(path.glob("*.npz"))
+
+
+@functools.lru_cache(maxsize=None)
+def source_fingerprint(root: str | None = None) -> str:
+    """16 hex digits of SHA-256 over producedem's own code: every Python file of the package
+    and the shipped clump templates, by path relative to the package. The version number
+    alone does not change when the code of a source checkout does; results reused by
+    ``validate --reuse`` and the runs of a sweep's store are matched on this too."""
+    base = Path(root) if root is not None else Path(producedem.__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in _code_files(base):
+        h.update(str(path.relative_to(base)).encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def code_version() -> str:
+    """``"<version>+src.<fingerprint>"``: what a stored result must have been made by."""
+    return f"{producedem.__version__}+src.{source_fingerprint()}"
 
 
 def plugin_versions(used: Iterable[tuple[str, str]], registry=None) -> dict[str, str]:
@@ -38,6 +77,7 @@ def run_attributes(scenario: str, params: Mapping[str, object], seed: int | None
         "configuration": json.dumps(dict(params), sort_keys=True, default=str),
         "seed": -1 if seed is None else int(seed),
         "producedem_version": producedem.__version__,
+        "producedem_code": code_version(),
         "plugin_versions": json.dumps(plugin_versions(used), sort_keys=True),
         "python_version": sys.version.split()[0],
         "numpy_version": numpy.__version__,

@@ -84,10 +84,13 @@ def sweep(scenario, parameters: Mapping[str, Sequence], fixed: Mapping[str, obje
         Any configuration the scenario does not accept, before anything runs.
     """
     from producedem import __version__
+    from producedem.results.provenance import code_version
 
     scen = _scenario(scenario)
     plan, runs = make_design(scen, parameters, fixed, repeats, mode, samples, seed)
-    hashes = [configuration_hash(scen.name, r.params, r.seed, __version__) for r in runs]
+    # keyed on the code, not only the version number: a changed source tree runs again
+    code = code_version()
+    hashes = [configuration_hash(scen.name, r.params, r.seed, code) for r in runs]
     unique = {}
     for h, r in zip(hashes, runs, strict=True):
         unique.setdefault(h, r)
@@ -105,7 +108,7 @@ def sweep(scenario, parameters: Mapping[str, Sequence], fixed: Mapping[str, obje
     from_store = len(unique) - len(todo)
     if todo:
         with connect(client, n_workers) as c:
-            _execute(c, scen, unique, todo, run_store, summaries, errors, __version__,
+            _execute(c, scen, unique, todo, run_store, summaries, errors, code,
                      from_store, retries, progress)
     failed = [h for h in unique if summaries.get(h) is None]
     if failed and len(failed) == len(unique):

@@ -2,9 +2,10 @@
 
 The hash covers everything that determines a run's result: the scenario name, every resolved
 parameter (defaults included, so changing a default is a new run), the seed and the producedem
-version. Files are written to a temporary name in the same directory and renamed when complete
-(``os.replace`` is atomic on POSIX), so a sweep killed at any moment leaves only complete files;
-rerunning the sweep skips them.
+code (its version and a fingerprint of its source, ``results.provenance.code_version``, so a
+changed source checkout runs again). Files are written to a temporary name in the same
+directory and renamed when complete (``os.replace`` is atomic on POSIX), so a sweep killed at
+any moment leaves only complete files; rerunning the sweep skips them.
 """
 
 from __future__ import annotations
@@ -52,7 +53,9 @@ def configuration_hash(scenario: str, params: Mapping[str, object], seed: int | 
                        version: str | None = None) -> str:
     """32 hex digits of SHA-256 over :func:`canonical_configuration`."""
     if version is None:
-        from producedem import __version__ as version
+        from producedem.results.provenance import code_version
+
+        version = code_version()
     text = canonical_configuration(scenario, params, seed, version)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 

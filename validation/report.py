@@ -128,9 +128,8 @@ def _given(case: Case, declared: Sequence[str], quick: bool) -> dict:
 
 def reusable(path: Path, params: Mapping):
     """The finished results Dataset at ``path`` if it was made with exactly ``params`` by this
-    producedem version, else None."""
-    import producedem
-    from producedem.results.provenance import configuration_differences
+    producedem code (version and source fingerprint), else None."""
+    from producedem.results.provenance import code_version, configuration_differences
     from producedem.results.recorder import open_results
 
     try:
@@ -139,7 +138,7 @@ def reusable(path: Path, params: Mapping):
         return None
     a = ds.attrs
     same = (int(a.get("finished", 0)) == 1
-            and a.get("producedem_version") == producedem.__version__
+            and a.get("producedem_code") == code_version()
             and not configuration_differences(a.get("configuration"), params))
     return ds if same else None
 

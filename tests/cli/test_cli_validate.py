@@ -143,6 +143,16 @@ def test_reuse_takes_only_files_of_the_same_configuration(tmp_path, monkeypatch,
     assert "(reused file)" in again and "--reuse" in again
     assert _rows(again, "BV [mm3]") == _rows(first, "BV [mm3]")
 
+    # a file made by other code (another source fingerprint) is run again, not reused
+    from producedem.results import provenance
+    monkeypatch.setattr(provenance, "code_version", lambda: "0.1.0+src.0000000000000000")
+    assert main(["validate", "--quiet", "--reuse", "--only", "drum-200",
+                 "--output-dir", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "drum-200: done in" in err and "reused" not in err
+    monkeypatch.undo()
+    monkeypatch.setattr(report, "cases", lambda quick=False: todo)
+
     # another configuration under the same name is run again, not reused
     todo[0] = dataclasses.replace(TINY_200, parameters={**TINY_200.parameters,
                                                          "duration": 0.1})

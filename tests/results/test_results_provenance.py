@@ -1,0 +1,45 @@
+"""The source fingerprint that stored results are matched on (``validate --reuse``, a sweep's
+run store): it must change with the package's code and only with it."""
+
+from producedem.results.provenance import code_version, run_attributes, source_fingerprint
+
+
+def _tree(root):
+    (root / "pkg").mkdir(parents=True)
+    (root / "pkg" / "__init__.py").write_text("")
+    (root / "pkg" / "law.py").write_text("K = 1.0\n")
+    (root / "pkg" / "geometry").mkdir()
+    (root / "pkg" / "geometry" / "__init__.py").write_text("")
+    (root / "pkg" / "geometry" / "templates").mkdir()
+    (root / "pkg" / "geometry" / "templates" / "a.npz").write_bytes(b"pebbles")
+    return root / "pkg"
+
+
+def test_fingerprint_follows_the_code_and_nothing_else(tmp_path):
+    pkg = _tree(tmp_path / "a")
+    first = source_fingerprint(str(pkg))
+    assert len(first) == 16 and source_fingerprint(str(pkg)) == first
+
+    other = _tree(tmp_path / "b")
+    # not code: tests, docs, caches, a virtual environment or outputs in the checkout
+    for junk in ("tests/test_x.py", "docs/x.py", "__pycache__/law.cpython-311.pyc",
+                 ".ci-venv/lib/site.py", "out/run.py"):
+        (other / junk).parent.mkdir(parents=True, exist_ok=True)
+        (other / junk).write_text("x = 2\n")
+    assert source_fingerprint(str(other)) == first
+
+    changed = _tree(tmp_path / "c")
+    (changed / "law.py").write_text("K = 2.0\n")
+    assert source_fingerprint(str(changed)) != first
+    template = _tree(tmp_path / "d")
+    (template / "geometry" / "templates" / "a.npz").write_bytes(b"other pebbles")
+    assert source_fingerprint(str(template)) != first
+    added = _tree(tmp_path / "e")
+    (added / "geometry" / "new.py").write_text("")
+    assert source_fingerprint(str(added)) != first
+
+
+def test_results_record_the_code_they_were_made_by():
+    attrs = run_attributes("drop-test", {"height": 0.1}, seed=0)
+    assert attrs["producedem_code"] == code_version()
+    assert code_version().endswith("+src." + source_fingerprint())

@@ -156,6 +156,13 @@ def wait(handle: Handle | None, timeout: float = 900.0) -> bool:
     return ok
 
 
+def cancel(handle: Handle | None) -> None:
+    """Stop the child (this process failed or was interrupted before it needed it)."""
+    if handle is not None:
+        handle.process.kill()
+        wait(handle)
+
+
 def _child(job: str) -> int:
     """Import the generated kernel module from its file under its own name and compile."""
     import importlib.util

@@ -539,10 +539,14 @@ class Simulation:
         child = precompile.start(self._kernel, self._placeholder_args()) \
             if precompile.enabled() else None
         self.si = None
-        self._rebuild()
-        if child is not None:
-            precompile.compile_here(self._kernel, self._args())
-            precompile.wait(child)
+        try:
+            self._rebuild()
+            if child is not None:
+                precompile.compile_here(self._kernel, self._args())
+        except BaseException:  # (KeyboardInterrupt included) no compile left running
+            precompile.cancel(child)
+            raise
+        precompile.wait(child)
         self.timings["compile"] += _time.perf_counter() - t0
         self._ready = True
 

@@ -91,6 +91,17 @@ def test_a_failing_child_is_reported_and_cleaned_up(tmp_path):
     assert not job.exists() and not log.exists()
 
 
+def test_cancel_stops_the_child(tmp_path):
+    job = tmp_path / "job.pkl"
+    log = tmp_path / "job.log"
+    job.write_bytes(b"")
+    log.write_bytes(b"")
+    proc = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
+    precompile.cancel(precompile.Handle(proc, job, log))
+    assert proc.poll() is not None and not job.exists()
+    precompile.cancel(None)
+
+
 COLD_RUN = textwrap.dedent("""
     import json, sys
     from producedem.core import precompile

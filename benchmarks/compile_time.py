@@ -18,6 +18,7 @@ Numba compiles on one thread, but a cold first run compiles the force pass in a 
 process meanwhile (``core/precompile.py``; ``PRODUCEDEM_PRECOMPILE=0`` turns it off): the
 whole-process CPU time includes that child, the wall time is what a user waits, and the
 per-function table shows the main process's compiles only.
+``PRODUCEDEM_PRECOMPILE=0 python benchmarks/compile_time.py`` measures the one-core first run.
 """
 
 from __future__ import annotations

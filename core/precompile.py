@@ -25,6 +25,7 @@ import pickle
 import subprocess
 import sys
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -137,9 +138,11 @@ def compile_here(kernel, advance_args: tuple) -> None:
             getattr(kernel, name).compile(sig)
 
 
-def wait(handle: Handle | None, timeout: float = 900.0) -> bool:
+def wait(handle: Handle | None, timeout: float = 900.0, quiet: bool = False) -> bool:
     """Wait for the child; True when it compiled everything. On failure or timeout the
-    kernel compiles what is missing itself when first called."""
+    kernel compiles what is missing itself when first called, and (unless ``quiet``) a
+    RuntimeWarning says so with the end of the child's error output: the run is correct, only
+    its first compile is slower."""
     if handle is None:
         return False
     try:
@@ -148,6 +151,15 @@ def wait(handle: Handle | None, timeout: float = 900.0) -> bool:
         handle.process.kill()
         handle.process.wait()
         ok = False
+    if not ok and not quiet:
+        try:
+            tail = handle.log.read_text(errors="replace").strip().splitlines()[-3:]
+        except OSError:
+            tail = []
+        warnings.warn("the second compile process (core/precompile.py) failed; this process "
+                      "compiles the force pass itself (set PRODUCEDEM_PRECOMPILE=0 to skip "
+                      "the attempt): " + (" | ".join(tail) or f"exit {handle.process.poll()}"),
+                      RuntimeWarning, stacklevel=2)
     for p in (handle.job, handle.log):
         try:
             p.unlink()
@@ -160,7 +172,7 @@ def cancel(handle: Handle | None) -> None:
     """Stop the child (this process failed or was interrupted before it needed it)."""
     if handle is not None:
         handle.process.kill()
-        wait(handle)
+        wait(handle, quiet=True)
 
 
 def _child(job: str) -> int:

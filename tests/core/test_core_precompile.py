@@ -80,6 +80,7 @@ def test_disabled_by_the_environment(monkeypatch):
     assert not precompile.enabled()
 
 
+@pytest.mark.filterwarnings("ignore:the second compile process")
 def test_a_failing_child_is_reported_and_cleaned_up(tmp_path):
     job = tmp_path / "job.pkl"
     log = tmp_path / "job.log"

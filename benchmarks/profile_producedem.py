@@ -97,31 +97,31 @@ def phases(sim, calls: int) -> dict:
     forces_fn = k._forces
 
     @numba.njit
-    def loop_bodies(n, gather, drift, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm,
-                    b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp,
-                    b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off,
-                    p_pos, m_state, chunk_f, chunk_i, b_rot, nt):
+    def loop_bodies(n, gather, drift, gravity, b_acc, b_invm, b_force, b_torque, b_mode, b_motion,
+                    b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb,
+                    b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot,
+                    nt):
         for _ in range(n):
-            bodies(gather, 0.0, drift, 0.0, 0.0, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live,
-                   b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
-                   b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
-                   b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot, nt)
+            bodies(gather, 0.0, drift, 0.0, 0.0, gravity, b_acc, b_invm, b_force, b_torque, b_mode,
+                   b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0,
+                   b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i,
+                   b_rot, nt)
 
     @numba.njit
     def loop_forces(n, ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion,
                     pl_p, pl_n, fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red,
                     pair_dmg, pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa,
-                    s_pb, s_kind, f_plane, f_motion, s_ft):
+                    s_pb, s_kind, f_plane, f_motion, b_acc):
         for _ in range(n):
             forces_fn(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
                       b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n,
                       fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg,
                       pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
-                      s_kind, f_plane, f_motion, s_ft)
+                      s_kind, f_plane, f_motion, b_acc)
 
     motion, pos0, q0 = s._kinematic_args()
-    body_args = (s.gravity, s.bs_ptr, s.bs_idx, s.bs_sign, s.s_ft, s.live, s.b_invm, s.b_force,
+    body_args = (s.gravity, s._accumulators(), s.b_invm, s.b_force,
                  s.b_torque, s.b_mode, motion, s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega,
                  s.b_vp, s.b_wp, s.b_inertia, pos0, q0, s.b_peb, s.b_ref_pos,
                  s.b_ref_q, s.b_offmax, s.p_off, s.p_pos, s.m_state, s.chunk_f, s.chunk_i,
@@ -131,7 +131,7 @@ def phases(sim, calls: int) -> dict:
                   s.m_state, s.pl_motion, s.me_motion, s.pl_p, s.pl_n, *s._mesh_args(),
                   s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg,
                   s.pn, s.pt, s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i,
-                  s.live, s.s_pa, s.s_pb, s.s_kind, s.f_plane, s.f_motion, s.s_ft)
+                  s.live, s.s_pa, s.s_pb, s.s_kind, s.f_plane, s.f_motion, s._accumulators())
     out = {"slots": int(len(s.si)), "threads": nt}
     runs = (("drift", lambda n: loop_bodies(n, False, True, *body_args)),
             ("gather", lambda n: loop_bodies(n, True, False, *body_args)),

@@ -714,29 +714,3 @@ def transfer(old_i, old_f, new_i, new_f):
         else:
             lost += 1
     return dn, dt, dsl, lost
-
-
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
-def body_slot_csr(si, nb):
-    """For each body, the slots it takes part in (ascending) and its sign (+1 A, -1 B)."""
-    ptr = np.zeros(nb + 1, dtype=np.int64)
-    for s in range(si.shape[0]):
-        ptr[si[s, L.BODY_A] + 1] += 1
-        if si[s, L.BODY_B] >= 0:
-            ptr[si[s, L.BODY_B] + 1] += 1
-    for i in range(nb):
-        ptr[i + 1] += ptr[i]
-    fill = ptr[:-1].copy()
-    idx = np.empty(ptr[nb], dtype=np.int64)
-    sign = np.empty(ptr[nb], dtype=np.float64)
-    for s in range(si.shape[0]):
-        a = si[s, L.BODY_A]
-        idx[fill[a]] = s
-        sign[fill[a]] = 1.0
-        fill[a] += 1
-        b = si[s, L.BODY_B]
-        if b >= 0:
-            idx[fill[b]] = s
-            sign[fill[b]] = -1.0
-            fill[b] += 1
-    return ptr, idx, sign

@@ -37,9 +37,6 @@ from producedem.core.layout import (
     ERR_NONFINITE,
     FEAT,
     FEAT_ID,
-    FX,
-    FY,
-    FZ,
     KIND,
     LAW,
     NCHUNK,
@@ -109,7 +106,10 @@ def _balanced(g, nb, n, chunk_i):
     slots gather where the bodies have landed, and equal slot ranges left one thread with most
     of the work. Block ``g`` runs chunks ``_balanced(g):_balanced(g + 1)`` (uint64, see
     :func:`_first`); each parallel iteration computes its own two bounds (64 additions), so
-    nothing is allocated."""
+    nothing is allocated. The force pass writes its new counts to ``chunk_i[c, 5]`` and copies
+    them to column 4 after all threads are done: column 4 must not change while the threads
+    compute their bounds, or two of them could disagree on the one they share (slots run
+    twice or not at all)."""
     gg = numba.int64(g)
     if gg <= 0:
         return numba.uint64(0)
@@ -368,35 +368,36 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
-def bodies(gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm,
-           b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp,
-           b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state,
-           chunk_f, chunk_i, b_rot, nt=0):
+def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, b_mode,
+           b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0,
+           b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot,
+           nt=0):
     """The per-body pass, all chunks in parallel through :func:`_bodies_chunks` (see
     :data:`NCALL`; ``nt``: threads)."""
     nb = _blocks(nt)
     for g in numba.prange(nb):
         _bodies_chunks(_first(g, nb), _first(g + 1, nb), gather, hc, drift, dt, h, gravity,
-                       bs_ptr, bs_idx, bs_sign, s_ft, live, b_invm, b_force, b_torque, b_mode,
+                       b_acc, b_invm, b_force, b_torque, b_mode,
                        b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0,
                        b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f,
                        chunk_i, b_rot)
 
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
-def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs_sign, s_ft,
-                   live, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
-                   b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
-                   b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot):
+def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque,
+                   b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0,
+                   b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f,
+                   chunk_i, b_rot):
     """Per body, the end of one step and the start of the next, in one sweep over the body
     arrays (each half is optional):
 
-    ``gather``: the sum of its contact forces and torques in a fixed order (no races), then the
-    closing half kick ``hc`` of free bodies (v += hc (F/m + g), L += hc torque) and a
-    finiteness check (chunk_i[c, 3]: a non-finite body or -1). The force pass leaves each
-    slot's force on A and the torques it exerts on A and on B about their centres in the
-    compact rows ``s_ft[s] = (F, r_A x F, r_B x -F)`` (zero for slots that do not act), so
-    this reads 9 numbers per touching slot and none of the wide slot rows.
+    ``gather``: the sum of its contact forces and torques, then the closing half kick ``hc`` of
+    free bodies (v += hc (F/m + g), L += hc torque) and a finiteness check (chunk_i[c, 3]: a
+    non-finite body or -1). Each block of the force pass (one per thread) has summed the force
+    and torque its slots exert on every body in its own row ``b_acc[g, i] = (F, torque)``, in
+    slot order, so there are no races; this adds the blocks' rows in block order (a fixed order
+    for a given partition into blocks) and zeroes them for the next force pass. Six numbers per
+    body and block are read, and no slot rows at all.
 
     ``drift``: the opening half kick (h) with those forces and the drift (dt) of free bodies
     (velocity, rotation splitting), kinematic bodies to their prescribed pose; place pebbles;
@@ -426,23 +427,15 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, bs_ptr, bs_idx, bs
                 tx = 0.0
                 ty = 0.0
                 tz = 0.0
-                for k in range(bs_ptr[i], bs_ptr[i + 1]):
-                    s = bs_idx[k]
-                    if live[s] == 1:
-                        if bs_sign[k] > 0.0:
-                            fx += s_ft[s, 0]
-                            fy += s_ft[s, 1]
-                            fz += s_ft[s, 2]
-                            tx += s_ft[s, 3]
-                            ty += s_ft[s, 4]
-                            tz += s_ft[s, 5]
-                        else:
-                            fx -= s_ft[s, 0]
-                            fy -= s_ft[s, 1]
-                            fz -= s_ft[s, 2]
-                            tx += s_ft[s, 6]
-                            ty += s_ft[s, 7]
-                            tz += s_ft[s, 8]
+                for g in range(b_acc.shape[0]):
+                    fx += b_acc[g, i, 0]
+                    fy += b_acc[g, i, 1]
+                    fz += b_acc[g, i, 2]
+                    tx += b_acc[g, i, 3]
+                    ty += b_acc[g, i, 4]
+                    tz += b_acc[g, i, 5]
+                    for k in range(6):
+                        b_acc[g, i, k] = 0.0  # ready for the next force pass
                 b_force[i, 0] = fx
                 b_force[i, 1] = fy
                 b_force[i, 2] = fz

@@ -263,27 +263,28 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt=0):
+                    chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt=0):
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
-    nb = _blocks(nt)
+    # (at most one block per force accumulator: b_acc is sized for the threads that run)
+    nb = min(_blocks(nt), b_acc.shape[0])
     n = si.shape[0]
     for g in numba.prange(nb):
         _contacts_forces_chunks(_balanced(g, nb, n, chunk_i), _balanced(g + 1, nb, n, chunk_i),
-                                grouped, damage,
+                                numba.int64(g), grouped, damage,
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
-                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_ft, s_pa,
+                                dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, b_acc, s_pa,
                                 s_pb, s_kind, f_plane, f_motion, gptr)
 
 
 @numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
-def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
+def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
                             pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live,
-                            s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, gptr):
+                            b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr):
     """Contact start and end (without groups), forces, energies and the ledger of every live
     slot. Without groups (single spheres and planes; ``gptr`` is None then, and the geometry
     code is compiled only for such kernels) each slot's geometry is computed here first, as
@@ -315,8 +316,6 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
             if si[s, VALID] == 0 and si[s, PREV] == 0:
                 continue
             if si[s, VALID] == 0 or si[s, LAW] == 0:
-                for k in range(9):
-                    s_ft[s, k] = 0.0
                 sf[s, FX] = 0.0
                 sf[s, FY] = 0.0
                 sf[s, FZ] = 0.0
@@ -421,21 +420,26 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
             sf[s, FX] = fx
             sf[s, FY] = fy
             sf[s, FZ] = fz
-            # what the body pass sums per body: the force on A, its torque about A's centre and
-            # the reaction's torque about B's centre (the lever arms as computed above)
-            s_ft[s, 0] = fx
-            s_ft[s, 1] = fy
-            s_ft[s, 2] = fz
-            s_ft[s, 3] = ray * fz - raz * fy
-            s_ft[s, 4] = raz * fx - rax * fz
-            s_ft[s, 5] = rax * fy - ray * fx
+            # This block's sums per body (the body pass adds the blocks in order): the force
+            # on A and its torque about A's centre, the reaction on B and its torque about B's
+            # centre (the lever arms as computed above). In slot order within the block, so
+            # the sums are deterministic for a given partition into blocks.
+            b_acc[g, ba, 0] += fx
+            b_acc[g, ba, 1] += fy
+            b_acc[g, ba, 2] += fz
+            b_acc[g, ba, 3] += ray * fz - raz * fy
+            b_acc[g, ba, 4] += raz * fx - rax * fz
+            b_acc[g, ba, 5] += rax * fy - ray * fx
             if bb >= 0:
                 gx = -fx
                 gy = -fy
                 gz = -fz
-                s_ft[s, 6] = ry * gz - rz * gy
-                s_ft[s, 7] = rz * gx - rx * gz
-                s_ft[s, 8] = rx * gy - ry * gx
+                b_acc[g, bb, 0] -= fx
+                b_acc[g, bb, 1] -= fy
+                b_acc[g, bb, 2] -= fz
+                b_acc[g, bb, 3] += ry * gz - rz * gy
+                b_acc[g, bb, 4] += rz * gx - rx * gz
+                b_acc[g, bb, 5] += rx * gy - ry * gx
             sf[s, FN] = fn
             sf[s, DDOT] = ddot
             e_t = _tang_energy(lt, delta, fn, reff, ptr_, ht)
@@ -472,7 +476,7 @@ def _contacts_forces_chunks(c0, c1, grouped, damage, si, sf, dt, t, step, p_pos,
                                         dmg_par, l_f)
         chunk_i[c, 1] = bad
         chunk_i[c, 2] = need
-        chunk_i[c, 4] = nlive
+        chunk_i[c, 5] = nlive  # (column 4, which splits this pass among threads, after it)
         if gptr is None:
             chunk_f[c, 0] = worst
             chunk_i[c, 0] = ws
@@ -529,7 +533,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
             e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, s_ft):
+            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc):
     t = ctl_f[C_T]
     step = ctl_i[C_STEP]
     chunk_f[:, 0] = 0.0
@@ -549,7 +553,10 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, s_ft, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt)
+                    chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt)
+    # Every thread computed its slot range from column 4 while the others ran: the new counts
+    # were written to column 5 and become the split of the next pass only now.
+    chunk_i[:, 4] = chunk_i[:, 5]
     worst = 0.0
     ws = -1
     bad = -1
@@ -583,9 +590,9 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             m_kind, m_par, m_state, m_ref, m_extent,
             pl_p0, pl_n0, pl_motion, pl_p, pl_n,
             fv, f_edges, f_verts, e_verts, me_motion,
-            si, sf, gptr, act, bs_ptr, bs_idx, bs_sign,
+            si, sf, gptr, act,
             pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, s_ft,
+            l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc,
             b_rot, w_pairs, w_lim, b_wlim, far_lim, meshes_only):
     """Advance until ctl_i[C_TARGET] steps, a rebuild is due, the ledger is full or an error.
 
@@ -621,7 +628,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                          b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion,
                          pl_p, pl_n, fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw,
                          pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f,
-                         chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, s_ft)
+                         chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc)
             if not ok:
                 ctl_i[C_STATUS] = ST_ERROR
                 return
@@ -647,10 +654,10 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                          pl_n)
             if m_kind.shape[0] > 0:
                 wall_disp = wall_displacement(m_state, m_ref, m_extent)
-        bodies(kick >= 0.0, kick, go_on, dt, 0.5 * dt, gravity, bs_ptr, bs_idx, bs_sign, s_ft,
-               live, b_invm, b_force, b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L,
-               b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q,
-               b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot, nt)
+        bodies(kick >= 0.0, kick, go_on, dt, 0.5 * dt, gravity, b_acc, b_invm, b_force, b_torque,
+               b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0,
+               b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i,
+               b_rot, nt)
         if kick >= 0.0:
             if not _check_bodies(ctl_i, chunk_i):
                 ctl_i[C_STATUS] = ST_ERROR

@@ -177,6 +177,7 @@ class Simulation:
         if threads is not None and not (isinstance(threads, int) and threads >= 1):
             raise ParameterError(f"threads = {threads!r} must be a positive integer or None")
         self.threads = threads
+        self.b_acc = None  # the force pass's sums per body (_accumulators)
         self._materials: dict[str, int] = {}
         self._b = _Bodies()
         self._motions: list[Motion] = []
@@ -517,7 +518,7 @@ class Simulation:
         self.l_i = np.full((self._ledger_cap0, L.LI), -1, dtype=np.int64)
         self.l_f = np.zeros((self._ledger_cap0, L.LF))
         self.chunk_f = np.zeros((L.NCHUNK, 4))
-        self.chunk_i = np.zeros((L.NCHUNK, 5), dtype=np.int64)
+        self.chunk_i = np.zeros((L.NCHUNK, 6), dtype=np.int64)
         # Rebuild watch (see _watch): how far beyond the skin body gaps are tracked.
         self.b_rot = np.zeros(self.nb)
         self.watch_reach = (max(4.0 * self.skin, 0.5 * float(self.b_rb.max()))
@@ -842,7 +843,6 @@ class Simulation:
             self.ctl_i[L.C_LOST] += lost
         self.si, self.sf, self.gptr = si, sf, gptr
         self._assign_rows()
-        self.bs_ptr, self.bs_idx, self.bs_sign = bp.body_slot_csr(si, self.nb)
         self.act = np.zeros(len(si), dtype=np.int64)
         self._compact_slots()
         self.b_ref_pos = self.b_pos.copy()
@@ -886,9 +886,6 @@ class Simulation:
         self.s_pb = np.ascontiguousarray(si[:, L.B])
         self.s_kind = si[:, L.KIND].astype(np.int8)
         self.live = (si[:, L.PREV] == 1).astype(np.int8)
-        # force and torques per slot for the gather pass, written by the force pass for every
-        # live slot before it is read (zero for the others)
-        self.s_ft = np.zeros((len(si), 9))
 
     def _placeholder_args(self) -> tuple:
         """``advance``'s arguments before the first rebuild, for their types only: the slot
@@ -899,8 +896,7 @@ class Simulation:
         self.gptr = np.zeros(1, dtype=np.int64)
         self.act = np.zeros(0, dtype=np.int64)
         self._compact_slots()
-        for name in ("bs_ptr", "bs_idx", "bs_sign", "b_ref_pos", "b_ref_q", "m_ref", "w_pairs",
-                     "w_lim", "b_wlim"):
+        for name in ("b_ref_pos", "b_ref_q", "m_ref", "w_pairs", "w_lim", "b_wlim"):
             setattr(self, name, None)
         return self._args()
 
@@ -919,14 +915,25 @@ class Simulation:
                 self.m_kind, self.m_par, self.m_state, self.m_ref, self.m_extent,
                 self.pl_p0, self.pl_n0, self.pl_motion, self.pl_p, self.pl_n,
                 *self._mesh_args(), self.me_motion,
-                self.si, self.sf, self._group_args(), self.act, self.bs_ptr, self.bs_idx,
-                self.bs_sign,
+                self.si, self.sf, self._group_args(), self.act,
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
                 self.chunk_i, self.live, self.s_pa, self.s_pb, self.s_kind, self.f_plane,
-                self.f_motion, self.s_ft, self.b_rot, self.w_pairs, self.w_lim, self.b_wlim,
+                self.f_motion, self._accumulators(), self.b_rot, self.w_pairs, self.w_lim,
+                self.b_wlim,
                 self.watch_reach, self.watch_reach > self.skin and len(self.pl_p) == 0
                 and len(self.me_motion) > 0)
+
+    def _accumulators(self) -> np.ndarray:
+        """The force pass's sums per body, one row of (force, torque) per block of slots and
+        body (``kernel_static.bodies``), with one block per thread the kernel runs on (a
+        single one until the thread count is set): allocated zero, and zeroed again by the
+        body pass that reads them, so they are zero whenever the kernel returns."""
+        nt = int(self.ctl_i[L.C_FLAGS]) // L.FLAG_THREADS
+        shape = (min(nt, L.NCHUNK) if nt >= 1 else 1, self.nb, 6)
+        if self.b_acc is None or self.b_acc.shape != shape:
+            self.b_acc = np.zeros(shape)
+        return self.b_acc
 
     def _kinematic_args(self):
         """The kinematic bodies' motion index, reference position and orientation, or three
@@ -1031,6 +1038,8 @@ class Simulation:
         self.l_i, self.l_f = li, lf
 
     def _raise_error(self):
+        # a force pass stopped by the error left its sums unread: the next run starts clean
+        self.b_acc[...] = 0.0
         code = int(self.ctl_i[L.C_ERR_CODE])
         step = int(self.ctl_i[L.C_ERR_STEP])
         body = int(self.ctl_i[L.C_ERR_BODY])
@@ -1159,8 +1168,7 @@ class Simulation:
     _CK = ("b_pos", "b_vel", "b_q", "b_L", "b_omega", "b_vp", "b_wp", "b_force", "b_torque",
            "b_ref_pos",
            "b_ref_q", "p_pos", "m_state", "m_ref", "pl_p", "pl_n", "si", "sf", "gptr", "act",
-           "bs_ptr", "bs_idx", "bs_sign", "l_i", "l_f", "ctl_i", "ctl_f", "w_pairs", "w_lim",
-           "b_wlim")
+           "l_i", "l_f", "ctl_i", "ctl_f", "chunk_i", "w_pairs", "w_lim", "b_wlim")
 
     def checkpoint(self) -> dict[str, np.ndarray]:
         """The complete dynamic state (bodies, contacts with history, ledger, time, step) as
@@ -1175,15 +1183,20 @@ class Simulation:
         """Resume from :meth:`checkpoint` output (same bodies, walls and pairs)."""
         self.prepare()
         watch = ("w_pairs", "w_lim", "b_wlim")
-        missing = [k for k in self._CK if k not in state and k not in watch]
+        # chunk_i: the touching slots per chunk at the last force pass, which split the slots
+        # among the threads and so fix the order of the force sums (absent before session 7:
+        # the first step after the restore may then round differently on several threads)
+        optional = watch + ("chunk_i",)
+        missing = [k for k in self._CK if k not in state and k not in optional]
         if missing:
             raise ParameterError(f"checkpoint lacks {', '.join(missing)}")
         if int(state["n_bodies"]) != self.nb:
             raise ParameterError(f"checkpoint has {int(state['n_bodies'])} bodies, this "
                                  f"simulation {self.nb}")
         for k in self._CK:
-            if k in state:
+            if k in state and not (k == "chunk_i" and state[k].shape != self.chunk_i.shape):
                 setattr(self, k, np.array(state[k]).copy())
+        self.b_acc = None  # (zero whenever a run has returned: nothing to restore)
         self.dt = float(state["dt"])
         # the combined rows are not in the checkpoint: rebuilt from the restored slots, in the
         # same slot order, so every PAIR points at the same values as before

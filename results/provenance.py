@@ -29,7 +29,7 @@ def _code_files(root: Path):
                 yield from sorted(path.glob("*.npz"))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def source_fingerprint(root: str | None = None) -> str:
     """16 hex digits of SHA-256 over producedem's own code: every Python file of the package
     and the shipped clump templates, by path relative to the package. The version number

@@ -157,6 +157,58 @@ def test_checkpoint_restore_resumes_exactly():
     assert a.energies() == b.energies()
 
 
+def test_same_inputs_same_results_on_two_threads():
+    # Each thread derives its slot range from the touching slots per chunk of the last step;
+    # those counts were once updated while the other thread was still reading them, and about
+    # half of all repeated two-thread runs came out different (slots run twice or skipped).
+    runs = []
+    for _ in range(4):
+        sim = small_box()
+        sim.threads = 2
+        sim.run(steps=3000)
+        runs.append((sim.positions, sim.angular_velocities, sim.energies()))
+    for pos, omega, energy in runs[1:]:
+        assert np.array_equal(pos, runs[0][0])
+        assert np.array_equal(omega, runs[0][1])
+        assert energy == runs[0][2]
+
+
+def test_checkpoint_restore_resumes_exactly_on_two_threads():
+    # On two threads the slots are split between the force pass's two blocks by the touching
+    # slots each chunk had at the last step; the split fixes the order of every body's force
+    # sum, so it is part of the state a checkpoint must carry.
+    a = small_box()
+    a.threads = 2
+    a.run(steps=1500)
+    ck = a.checkpoint()
+    a.run(steps=1500)
+    b = small_box()
+    b.threads = 2
+    b.restore(ck)
+    b.run(steps=1500)
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.velocities, b.velocities)
+    assert a.energies() == b.energies()
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_body_forces_are_the_sums_of_their_contact_forces(threads):
+    # The body pass adds up what the force pass's blocks summed per body; checked against the
+    # contact table: the force on A, its reaction on B (Newton's third law).
+    sim = small_box()
+    sim.threads = threads
+    for steps in (2500, 1):
+        sim.run(steps=steps)
+        c = sim.contacts()
+        want = np.zeros((sim.nb, 3))
+        np.add.at(want, c["body_a"], c["force"])
+        other = c["body_b"] >= 0
+        np.add.at(want, c["body_b"][other], -c["force"][other])
+        assert np.count_nonzero(np.any(want != 0.0, axis=1)) >= 4  # several bodies in contact
+        scale = np.abs(c["force"]).max()
+        np.testing.assert_allclose(sim.b_force, want, rtol=0, atol=1e-12 * scale)
+
+
 def test_bad_inputs_name_the_parameter():
     sim = Simulation()
     with pytest.raises(ParameterError, match="radius"):

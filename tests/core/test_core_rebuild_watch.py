@@ -98,5 +98,5 @@ def test_the_watch_slack_decides_as_an_every_step_check():
                     len(sim.contacts()["id"])))
     assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])
     assert out[0][2] == out[1][2] > 5, (out[0][2], out[1][2])
-    
+
     assert out[0][3] > 0  # the balls did touch the floor or each other

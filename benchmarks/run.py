@@ -9,8 +9,13 @@ Per-step cost of a code is measured on whole processes: the wall time of a run o
 minus that of a run of ``n1`` steps, divided by ``n2 - n1`` (2000 and 6000 by default), so
 start-up, input parsing and Numba compilation drop out. Each run is repeated ``--repeats`` times
 and the fastest is kept (the machine is shared: the minimum is the run least disturbed by other
-work); the median is reported too. The clump comparison is made in the settled state: both
-codes first run ``--settle`` steps, so the difference covers steps settle + n1 ... settle + n2.
+work); the median is reported too. The two codes of a comparison run in turn (producedem at
+n1, the peer at n1, producedem at n2, the peer at n2, and so on), and the report gives the
+median over the repeats of the ratio of runs made next to each other as well: on this VM the
+speed of both vCPUs changes from minute to minute, and a ratio of the fastest runs can pair a
+fast minute of one code with a slow minute of the other. The clump comparison is made in the
+settled state: both codes first run ``--settle`` steps, so the difference covers steps
+settle + n1 ... settle + n2.
 
 producedem runs through its CLI in a subprocess
 (``python -m producedem.cli.main run settling-box --set ...``); the peers are installed with
@@ -110,14 +115,50 @@ def per_step(runs: dict[int, list[dict]], n1: int, n2: int) -> dict:
 
 def repeat(fn, steps: tuple[int, int], repeats: int) -> tuple[dict[int, list[dict]], list]:
     """Run ``fn(n)`` for each n of ``steps``, ``repeats`` times, interleaved."""
-    runs: dict[int, list[dict]] = {n: [] for n in steps}
-    extra = []
+    return interleaved({"code": (fn, steps)}, repeats)["code"]
+
+
+def interleaved(codes: dict[str, tuple], repeats: int) -> dict[str, tuple[dict, list]]:
+    """Run several codes in turn, ``codes[name] = (fn, (n1, n2))``: each repeat runs every
+    code at its n1, then every code at its n2, so a change of the machine's speed during the
+    benchmark (this VM's two vCPUs vary from minute to minute) falls on all of them alike.
+    Returns ``(runs, info)`` per code, as :func:`repeat`."""
+    out = {name: ({n: [] for n in steps}, []) for name, (_, steps) in codes.items()}
     for _ in range(repeats):
-        for n in steps:
-            out = fn(n)
-            runs[n].append({"wall": out["wall"], "cpu": out["cpu"]})
-            extra.append({"steps": n, **{k: v for k, v in out.items() if k != "wall"}})
-    return runs, extra
+        for j in range(2):
+            for name, (fn, steps) in codes.items():
+                n = steps[j]
+                r = fn(n)
+                runs, info = out[name]
+                runs[n].append({"wall": r["wall"], "cpu": r["cpu"]})
+                info.append({"steps": n, **{k: v for k, v in r.items() if k != "wall"}})
+    return out
+
+
+def paired_ratios(a: tuple[dict, list], b: tuple[dict, list], steps_a: tuple[int, int],
+                  steps_b: tuple[int, int]) -> dict:
+    """Median over the repeats k of per-step(a, k) / per-step(b, k), by whole-process wall
+    time, CPU time and the codes' own loop timers, where the k-th runs of the two codes were
+    made next to each other (:func:`interleaved`)."""
+    def per_repeat(res, steps, key):
+        runs, info = res
+        n1, n2 = steps
+        if key == "loop":
+            v1 = [x.get("loop") for x in info if x["steps"] == n1]
+            v2 = [x.get("loop") for x in info if x["steps"] == n2]
+        else:
+            v1 = [r[key] for r in runs[n1]]
+            v2 = [r[key] for r in runs[n2]]
+        return [None if x is None or y is None else (y - x) / (n2 - n1)
+                for x, y in zip(v1, v2, strict=True)]
+
+    out = {}
+    for key in ("wall", "cpu", "loop"):
+        pa, pb = per_repeat(a, steps_a, key), per_repeat(b, steps_b, key)
+        r = [x / y for x, y in zip(pa, pb, strict=True) if x is not None and y]
+        out[key] = float(np.median(r)) if r else None
+        out[key + "_all"] = r
+    return out
 
 
 def own_loop(info: list, steps: tuple[int, int], key: str = "loop") -> float | None:
@@ -181,20 +222,26 @@ def bench_liggghts(n: int, cfg: Settings, with_producedem: bool) -> dict:
     sc = settling_box(n)
     skin = default_skin(DIAMETER / 2, DIAMETER / 2)
     res: dict = {"n": n, "steps": list(cfg.steps), "skin": skin, "load_before": load()}
+    codes = {"liggghts": (lambda s: liggghts_peer.run(sc, cfg.work, s, DT, skin, V_REF,
+                                                      cfg.procs, cfg.damping), cfg.steps)}
     if with_producedem:
         run_producedem(n, 10, cfg, {})  # warm the Numba cache before timing
-        runs, info = repeat(lambda s: run_producedem(n, s, cfg, {}), cfg.steps, cfg.repeats)
+        codes["producedem"] = (lambda s: run_producedem(n, s, cfg, {}), cfg.steps)
+    done = interleaved(codes, cfg.repeats)
+    if with_producedem:
+        runs, info = done["producedem"]
         res["producedem"] = {**per_step(runs, *cfg.steps),
                              "per_step_loop": own_loop(info, cfg.steps),
                              "final_state": info[-1]["state"],
                              "command": " ".join(map(str, info[-1]["command"]))}
-    runs, info = repeat(lambda s: liggghts_peer.run(sc, cfg.work, s, DT, skin, V_REF, cfg.procs,
-                                                    cfg.damping), cfg.steps, cfg.repeats)
+    runs, info = done["liggghts"]
     res["liggghts"] = {**per_step(runs, *cfg.steps), "per_step_loop": own_loop(info, cfg.steps),
                        "command": " ".join(map(str, info[-1]["command"]))}
     res["load_after"] = load()
     if with_producedem:
         res["ratio"] = res["producedem"]["per_step"] / res["liggghts"]["per_step"]
+        res["paired"] = paired_ratios(done["producedem"], done["liggghts"], cfg.steps,
+                                      cfg.steps)
     return res
 
 
@@ -225,25 +272,29 @@ def bench_yade(n: int, cfg: Settings, with_producedem: bool) -> dict:
     total = (cfg.settle + cfg.steps[0], cfg.settle + cfg.steps[1])
     res: dict = {"n": n, "pebbles": len(rows), "template": source, "settle": cfg.settle,
                  "steps": list(total), "skin": skin, "load_before": load()}
-    if with_producedem:
-        run_producedem(n, 10, cfg, extra)
-        runs, info = repeat(lambda s: run_producedem(n, s, cfg, extra), total, cfg.repeats)
-        res["producedem"] = {**per_step(runs, *total), "per_step_loop": own_loop(info, total),
-                             "final_state": info[-1]["state"],
-                             "command": " ".join(map(str, info[-1]["command"]))}
     saved = cfg.work / f"yade_settled_{n}.yade.gz"
     settle = yade_peer.run(sc, rows, mass, DIAMETER / 2, cfg.work, cfg.settle, DT, skin, V_REF,
                            cfg.threads, cfg.damping, save=saved)
-    runs, info = repeat(lambda s: yade_peer.run(sc, rows, mass, DIAMETER / 2, cfg.work, s, DT,
-                                                skin, V_REF, cfg.threads, cfg.damping,
-                                                load=saved),
-                        cfg.steps, cfg.repeats)
+    codes = {"yade": (lambda s: yade_peer.run(sc, rows, mass, DIAMETER / 2, cfg.work, s, DT,
+                                              skin, V_REF, cfg.threads, cfg.damping,
+                                              load=saved), cfg.steps)}
+    if with_producedem:
+        run_producedem(n, 10, cfg, extra)
+        codes["producedem"] = (lambda s: run_producedem(n, s, cfg, extra), total)
+    done = interleaved(codes, cfg.repeats)
+    if with_producedem:
+        runs, info = done["producedem"]
+        res["producedem"] = {**per_step(runs, *total), "per_step_loop": own_loop(info, total),
+                             "final_state": info[-1]["state"],
+                             "command": " ".join(map(str, info[-1]["command"]))}
+    runs, info = done["yade"]
     res["yade"] = {**per_step(runs, *cfg.steps), "per_step_loop": own_loop(info, cfg.steps),
                    "settled_state": settle["state"], "final_state": info[-1]["state"],
                    "command": " ".join(map(str, info[-1]["command"]))}
     res["load_after"] = load()
     if with_producedem:
         res["ratio"] = res["producedem"]["per_step"] / res["yade"]["per_step"]
+        res["paired"] = paired_ratios(done["producedem"], done["yade"], total, cfg.steps)
     return res
 
 
@@ -277,8 +328,15 @@ def _ratio(peer: str, r: dict, goal: float) -> str:
     wall = r["producedem"]["per_step"] / r[key]["per_step"]
     loop = _div(r["producedem"].get("per_step_loop"), r[key].get("per_step_loop"))
     cpu = _div(r["producedem"].get("cpu_per_step"), r[key].get("cpu_per_step"))
-    return (f"**Ratio producedem / {peer}** (goal ≤ {goal}): whole-process wall time "
+    text = (f"**Ratio producedem / {peer}** (goal ≤ {goal}): whole-process wall time "
             f"{wall:.2f}; own loop timers {_fmt(loop)}; CPU time {_fmt(cpu)}")
+    if "paired" in r:
+        p = r["paired"]
+        text += (f"\n\n**Paired ratio** (median over the repeats of the ratio of runs made "
+                 f"next to each other): wall time {_fmt(p['wall'])}; own loop timers "
+                 f"{_fmt(p['loop'])}; CPU time {_fmt(p['cpu'])}; by wall time, each repeat: "
+                 + ", ".join(_fmt(x) for x in p["wall_all"]))
+    return text
 
 
 def _div(a, b):

@@ -138,8 +138,9 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     deeper than their own radius in a legitimate soft-fruit impact, a body may not sink a
     fifth of its size. (0, 1) when separated.
     """
-    kind = si[s, KIND]
-    pa = si[s, A]
+    su = numba.uint64(s)  # (unsigned indices: no negative-index wraparound to compute)
+    kind = si[su, KIND]
+    pa = numba.uint64(si[su, A])
     ra = p_rad[pa]
     xa = p_pos[pa, 0]
     ya = p_pos[pa, 1]
@@ -150,15 +151,15 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     nz = 1.0
     feat = 0
     fid = -1
-    rmin = b_req[si[s, BODY_A]]
+    rmin = b_req[numba.uint64(si[su, BODY_A])]
     if kind == 0:
-        pb = si[s, B]
+        pb = numba.uint64(si[su, B])
         dx = xa - p_pos[pb, 0]
         dy = ya - p_pos[pb, 1]
         dz = za - p_pos[pb, 2]
         d2 = dx * dx + dy * dy + dz * dz
         lim = ra + p_rad[pb]
-        rmin = min(rmin, b_req[si[s, BODY_B]])
+        rmin = min(rmin, b_req[numba.uint64(si[su, BODY_B])])
         if d2 < lim * lim:
             d = math.sqrt(d2)
             delta = lim - d
@@ -168,15 +169,15 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
                 ny = dy * inv
                 nz = dz * inv
     elif kind == 1:
-        w = si[s, B]
+        w = numba.uint64(si[su, B])
         nx = pl_n[w, 0]
         ny = pl_n[w, 1]
         nz = pl_n[w, 2]
         d = (xa - pl_p[w, 0]) * nx + (ya - pl_p[w, 1]) * ny + (za - pl_p[w, 2]) * nz
         delta = ra - d
     elif fv is not None:  # None in a scene without meshes: this branch is not compiled
-        f = si[s, B]
-        mot = me_motion[si[s, WALL]]
+        f = si[su, B]
+        mot = me_motion[si[su, WALL]]
         lx, ly, lz = to_reference(m_state, mot, xa, ya, za)
         px, py, pz, code = closest_on_triangle(
             lx, ly, lz, fv[f, 0, 0], fv[f, 0, 1], fv[f, 0, 2], fv[f, 1, 0], fv[f, 1, 1],
@@ -200,23 +201,23 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
                 fid = f_verts[f, code - 4]
     if delta <= 0.0:
         # Separated: only the flags change (keeps the memory traffic of far candidates low).
-        si[s, TOUCH] = 0
-        si[s, VALID] = 0
-        if si[s, PREV] == 1:
-            sf[s, DELTA] = 0.0
+        si[su, TOUCH] = 0
+        si[su, VALID] = 0
+        if si[su, PREV] == 1:
+            sf[su, DELTA] = 0.0
         return 0.0, 1.0
-    si[s, TOUCH] = 1
-    si[s, VALID] = 1
+    si[su, TOUCH] = 1
+    si[su, VALID] = 1
     h = ra - 0.5 * delta
-    sf[s, CPX] = xa - nx * h
-    sf[s, CPY] = ya - ny * h
-    sf[s, CPZ] = za - nz * h
-    sf[s, NX] = nx
-    sf[s, NY] = ny
-    sf[s, NZ] = nz
-    sf[s, DELTA] = delta
-    si[s, FEAT] = feat
-    si[s, FEAT_ID] = fid
+    sf[su, CPX] = xa - nx * h
+    sf[su, CPY] = ya - ny * h
+    sf[su, CPZ] = za - nz * h
+    sf[su, NX] = nx
+    sf[su, NY] = ny
+    sf[su, NZ] = nz
+    sf[su, DELTA] = delta
+    si[su, FEAT] = feat
+    si[su, FEAT_ID] = fid
     return delta, rmin
 
 
@@ -246,20 +247,21 @@ def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_mot
     alone: most pebble-pair candidates of a clump scene are within the skin but apart, and
     their wide slot rows are not read (the memory traffic, not the arithmetic, is what
     costs)."""
-    if live[s] != 0:
+    su = numba.uint64(s)  # (unsigned indices: no negative-index wraparound to compute)
+    if live[su] != 0:
         return False
-    if s_kind[s] == 0:
-        pa = s_pa[s]
-        pb = s_pb[s]
+    if s_kind[su] == 0:
+        pa = numba.uint64(s_pa[su])
+        pb = numba.uint64(s_pb[su])
         dx = p_pos[pa, 0] - p_pos[pb, 0]
         dy = p_pos[pa, 1] - p_pos[pb, 1]
         dz = p_pos[pa, 2] - p_pos[pb, 2]
         lim = p_rad[pa] + p_rad[pb]
         return dx * dx + dy * dy + dz * dz >= lim * lim
-    if s_kind[s] == 2:
+    if s_kind[su] == 2:
         # a pebble at least its radius from the facet's plane cannot touch the facet
-        pa = s_pa[s]
-        f = s_pb[s]
+        pa = numba.uint64(s_pa[su])
+        f = numba.uint64(s_pb[su])
         mot = f_motion[f]
         lx, ly, lz = to_reference(m_state, mot, p_pos[pa, 0], p_pos[pa, 1], p_pos[pa, 2])
         d = f_plane[f, 0] * lx + f_plane[f, 1] * ly + f_plane[f, 2] * lz - f_plane[f, 3]
@@ -276,8 +278,9 @@ def _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
         return worst, ws
     delta, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                             me_motion, m_state)
-    if si[s, VALID] == 1:
-        live[s] = 1
+    su = numba.uint64(s)
+    if si[su, VALID] == 1:
+        live[su] = 1
         if delta > worst * rmin:  # (the division only for a new worst)
             return delta / rmin, s
     return worst, ws
@@ -420,6 +423,7 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
         umax = 0.0
         bad = -1
         for i in range(lo, hi):
+            iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
             if gather:
                 fx = 0.0
                 fy = 0.0
@@ -428,161 +432,161 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
                 ty = 0.0
                 tz = 0.0
                 for g in range(b_acc.shape[0]):
-                    fx += b_acc[g, i, 0]
-                    fy += b_acc[g, i, 1]
-                    fz += b_acc[g, i, 2]
-                    tx += b_acc[g, i, 3]
-                    ty += b_acc[g, i, 4]
-                    tz += b_acc[g, i, 5]
+                    fx += b_acc[g, iu, 0]
+                    fy += b_acc[g, iu, 1]
+                    fz += b_acc[g, iu, 2]
+                    tx += b_acc[g, iu, 3]
+                    ty += b_acc[g, iu, 4]
+                    tz += b_acc[g, iu, 5]
                     for k in range(6):
-                        b_acc[g, i, k] = 0.0  # ready for the next force pass
-                b_force[i, 0] = fx
-                b_force[i, 1] = fy
-                b_force[i, 2] = fz
-                b_torque[i, 0] = tx
-                b_torque[i, 1] = ty
-                b_torque[i, 2] = tz
-                if b_mode[i] == 0:
-                    b_vel[i, 0] += hc * (fx * b_invm[i] + gravity[0])
-                    b_vel[i, 1] += hc * (fy * b_invm[i] + gravity[1])
-                    b_vel[i, 2] += hc * (fz * b_invm[i] + gravity[2])
-                    b_L[i, 0] += hc * tx
-                    b_L[i, 1] += hc * ty
-                    b_L[i, 2] += hc * tz
+                        b_acc[g, iu, k] = 0.0  # ready for the next force pass
+                b_force[iu, 0] = fx
+                b_force[iu, 1] = fy
+                b_force[iu, 2] = fz
+                b_torque[iu, 0] = tx
+                b_torque[iu, 1] = ty
+                b_torque[iu, 2] = tz
+                if b_mode[iu] == 0:
+                    b_vel[iu, 0] += hc * (fx * b_invm[iu] + gravity[0])
+                    b_vel[iu, 1] += hc * (fy * b_invm[iu] + gravity[1])
+                    b_vel[iu, 2] += hc * (fz * b_invm[iu] + gravity[2])
+                    b_L[iu, 0] += hc * tx
+                    b_L[iu, 1] += hc * ty
+                    b_L[iu, 2] += hc * tz
                     # (omega is finite when L is: a finite check of L stands for it)
-                    wx = b_L[i, 0]
-                    wy = b_L[i, 1]
-                    wz = b_L[i, 2]
+                    wx = b_L[iu, 0]
+                    wy = b_L[iu, 1]
+                    wz = b_L[iu, 2]
                     if not drift:
-                        if b_inertia[i, 0] == b_inertia[i, 1] \
-                                and b_inertia[i, 0] == b_inertia[i, 2]:
-                            ii = 1.0 / b_inertia[i, 0]
-                            wx = b_L[i, 0] * ii
-                            wy = b_L[i, 1] * ii
-                            wz = b_L[i, 2] * ii
+                        if b_inertia[iu, 0] == b_inertia[iu, 1] \
+                                and b_inertia[iu, 0] == b_inertia[iu, 2]:
+                            ii = 1.0 / b_inertia[iu, 0]
+                            wx = b_L[iu, 0] * ii
+                            wy = b_L[iu, 1] * ii
+                            wz = b_L[iu, 2] * ii
                         else:
-                            qw = b_q[i, 0]
-                            qx = b_q[i, 1]
-                            qy = b_q[i, 2]
-                            qz = b_q[i, 3]
-                            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[i, 0], b_L[i, 1],
-                                                  b_L[i, 2])
-                            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0],
-                                              p1 / b_inertia[i, 1], p2 / b_inertia[i, 2])
-                        b_omega[i, 0] = wx
-                        b_omega[i, 1] = wy
-                        b_omega[i, 2] = wz
-                    if not (math.isfinite(b_vel[i, 0] + b_vel[i, 1] + b_vel[i, 2])
-                            and math.isfinite(b_pos[i, 0] + b_pos[i, 1] + b_pos[i, 2])
+                            qw = b_q[iu, 0]
+                            qx = b_q[iu, 1]
+                            qy = b_q[iu, 2]
+                            qz = b_q[iu, 3]
+                            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[iu, 0], b_L[iu, 1],
+                                                  b_L[iu, 2])
+                            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
+                                              p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
+                        b_omega[iu, 0] = wx
+                        b_omega[iu, 1] = wy
+                        b_omega[iu, 2] = wz
+                    if not (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
+                            and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
                             and math.isfinite(wx + wy + wz)):
                         bad = i
             if not drift:
                 continue
-            mode = b_mode[i]
+            mode = b_mode[iu]
             u = 0.0
             if mode == 0:
-                im = b_invm[i]
-                vx = b_vel[i, 0] + h * (b_force[i, 0] * im + gravity[0])
-                vy = b_vel[i, 1] + h * (b_force[i, 1] * im + gravity[1])
-                vz = b_vel[i, 2] + h * (b_force[i, 2] * im + gravity[2])
-                lx = b_L[i, 0] + h * b_torque[i, 0]
-                ly = b_L[i, 1] + h * b_torque[i, 1]
-                lz = b_L[i, 2] + h * b_torque[i, 2]
-                b_vel[i, 0] = vx
-                b_vel[i, 1] = vy
-                b_vel[i, 2] = vz
-                b_L[i, 0] = lx
-                b_L[i, 1] = ly
-                b_L[i, 2] = lz
-                b_pos[i, 0] += dt * vx
-                b_pos[i, 1] += dt * vy
-                b_pos[i, 2] += dt * vz
+                im = b_invm[iu]
+                vx = b_vel[iu, 0] + h * (b_force[iu, 0] * im + gravity[0])
+                vy = b_vel[iu, 1] + h * (b_force[iu, 1] * im + gravity[1])
+                vz = b_vel[iu, 2] + h * (b_force[iu, 2] * im + gravity[2])
+                lx = b_L[iu, 0] + h * b_torque[iu, 0]
+                ly = b_L[iu, 1] + h * b_torque[iu, 1]
+                lz = b_L[iu, 2] + h * b_torque[iu, 2]
+                b_vel[iu, 0] = vx
+                b_vel[iu, 1] = vy
+                b_vel[iu, 2] = vz
+                b_L[iu, 0] = lx
+                b_L[iu, 1] = ly
+                b_L[iu, 2] = lz
+                b_pos[iu, 0] += dt * vx
+                b_pos[iu, 1] += dt * vy
+                b_pos[iu, 2] += dt * vz
                 u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
-                if b_inertia[i, 0] == b_inertia[i, 1] and b_inertia[i, 0] == b_inertia[i, 2]:
+                if b_inertia[iu, 0] == b_inertia[iu, 1] and b_inertia[iu, 0] == b_inertia[iu, 2]:
                     # Isotropic body (every sphere): omega = L / I in the world frame, and the
                     # free rotation is one turn about it, applied on the world side of q.
-                    ii = 1.0 / b_inertia[i, 0]
+                    ii = 1.0 / b_inertia[iu, 0]
                     wx = lx * ii
                     wy = ly * ii
                     wz = lz * ii
                     cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
                     k = 0.5 * dt * sc
-                    qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[i, 0], b_q[i, 1],
-                                          b_q[i, 2], b_q[i, 3])
-                    wpx = (lx + h * b_torque[i, 0]) * ii
-                    wpy = (ly + h * b_torque[i, 1]) * ii
-                    wpz = (lz + h * b_torque[i, 2]) * ii
+                    qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[iu, 0], b_q[iu, 1],
+                                          b_q[iu, 2], b_q[iu, 3])
+                    wpx = (lx + h * b_torque[iu, 0]) * ii
+                    wpy = (ly + h * b_torque[iu, 1]) * ii
+                    wpz = (lz + h * b_torque[iu, 2]) * ii
                 else:
                     # Euler's equations by the symplectic splitting, in the principal frame
-                    qw = b_q[i, 0]
-                    qx = b_q[i, 1]
-                    qy = b_q[i, 2]
-                    qz = b_q[i, 3]
+                    qw = b_q[iu, 0]
+                    qx = b_q[iu, 1]
+                    qy = b_q[iu, 2]
+                    qz = b_q[iu, 3]
                     p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx, ly, lz)
                     qw, qx, qy, qz, p0, p1, p2 = free_rotation(
-                        qw, qx, qy, qz, p0, p1, p2, b_inertia[i, 0], b_inertia[i, 1],
-                        b_inertia[i, 2], dt)
-                    wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0],
-                                      p1 / b_inertia[i, 1], p2 / b_inertia[i, 2])
-                    p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx + h * b_torque[i, 0],
-                                          ly + h * b_torque[i, 1], lz + h * b_torque[i, 2])
-                    wpx, wpy, wpz = qrot(qw, qx, qy, qz, p0 / b_inertia[i, 0],
-                                         p1 / b_inertia[i, 1], p2 / b_inertia[i, 2])
-                b_q[i, 0] = qw
-                b_q[i, 1] = qx
-                b_q[i, 2] = qy
-                b_q[i, 3] = qz
-                b_omega[i, 0] = wx
-                b_omega[i, 1] = wy
-                b_omega[i, 2] = wz
-                b_vp[i, 0] = vx + h * (b_force[i, 0] * im + gravity[0])
-                b_vp[i, 1] = vy + h * (b_force[i, 1] * im + gravity[1])
-                b_vp[i, 2] = vz + h * (b_force[i, 2] * im + gravity[2])
-                b_wp[i, 0] = wpx
-                b_wp[i, 1] = wpy
-                b_wp[i, 2] = wpz
+                        qw, qx, qy, qz, p0, p1, p2, b_inertia[iu, 0], b_inertia[iu, 1],
+                        b_inertia[iu, 2], dt)
+                    wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
+                                      p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
+                    p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx + h * b_torque[iu, 0],
+                                          ly + h * b_torque[iu, 1], lz + h * b_torque[iu, 2])
+                    wpx, wpy, wpz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
+                                         p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
+                b_q[iu, 0] = qw
+                b_q[iu, 1] = qx
+                b_q[iu, 2] = qy
+                b_q[iu, 3] = qz
+                b_omega[iu, 0] = wx
+                b_omega[iu, 1] = wy
+                b_omega[iu, 2] = wz
+                b_vp[iu, 0] = vx + h * (b_force[iu, 0] * im + gravity[0])
+                b_vp[iu, 1] = vy + h * (b_force[iu, 1] * im + gravity[1])
+                b_vp[iu, 2] = vz + h * (b_force[iu, 2] * im + gravity[2])
+                b_wp[iu, 0] = wpx
+                b_wp[iu, 1] = wpy
+                b_wp[iu, 2] = wpz
             elif b_motion is None:
                 # no kinematic body in the scene (their branch is then not compiled): fixed
-                b_rot[i] = 0.0
+                b_rot[iu] = 0.0
                 continue
             elif mode == 2:
-                ms = m_state[b_motion[i]]
-                x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[i, 0] - ms[7],
-                               b_pos0[i, 1] - ms[8], b_pos0[i, 2] - ms[9])
+                ms = m_state[b_motion[iu]]
+                x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[iu, 0] - ms[7],
+                               b_pos0[iu, 1] - ms[8], b_pos0[iu, 2] - ms[9])
                 bx = x + ms[7] + ms[0]
                 by = y + ms[8] + ms[1]
                 bz = z + ms[9] + ms[2]
-                u = math.sqrt((bx - b_pos[i, 0]) ** 2 + (by - b_pos[i, 1]) ** 2
-                              + (bz - b_pos[i, 2]) ** 2)
-                b_pos[i, 0] = bx
-                b_pos[i, 1] = by
-                b_pos[i, 2] = bz
-                qw, qx, qy, qz = qmul(ms[3], ms[4], ms[5], ms[6], b_q0[i, 0], b_q0[i, 1],
-                                      b_q0[i, 2], b_q0[i, 3])
-                b_q[i, 0] = qw
-                b_q[i, 1] = qx
-                b_q[i, 2] = qy
-                b_q[i, 3] = qz
-                b_vel[i, 0] = ms[10] + ms[14] * z - ms[15] * y
-                b_vel[i, 1] = ms[11] + ms[15] * x - ms[13] * z
-                b_vel[i, 2] = ms[12] + ms[13] * y - ms[14] * x
+                u = math.sqrt((bx - b_pos[iu, 0]) ** 2 + (by - b_pos[iu, 1]) ** 2
+                              + (bz - b_pos[iu, 2]) ** 2)
+                b_pos[iu, 0] = bx
+                b_pos[iu, 1] = by
+                b_pos[iu, 2] = bz
+                qw, qx, qy, qz = qmul(ms[3], ms[4], ms[5], ms[6], b_q0[iu, 0], b_q0[iu, 1],
+                                      b_q0[iu, 2], b_q0[iu, 3])
+                b_q[iu, 0] = qw
+                b_q[iu, 1] = qx
+                b_q[iu, 2] = qy
+                b_q[iu, 3] = qz
+                b_vel[iu, 0] = ms[10] + ms[14] * z - ms[15] * y
+                b_vel[iu, 1] = ms[11] + ms[15] * x - ms[13] * z
+                b_vel[iu, 2] = ms[12] + ms[13] * y - ms[14] * x
                 for k in range(3):
-                    b_omega[i, k] = ms[13 + k]
-                    b_wp[i, k] = ms[13 + k]
-                    b_vp[i, k] = b_vel[i, k]
+                    b_omega[iu, k] = ms[13 + k]
+                    b_wp[iu, k] = ms[13 + k]
+                    b_vp[iu, k] = b_vel[iu, k]
             else:
-                b_rot[i] = 0.0
+                b_rot[iu] = 0.0
                 continue
-            qw = b_q[i, 0]
-            qx = b_q[i, 1]
-            qy = b_q[i, 2]
-            qz = b_q[i, 3]
-            if b_offmax[i] == 0.0:
+            qw = b_q[iu, 0]
+            qx = b_q[iu, 1]
+            qy = b_q[iu, 2]
+            qz = b_q[iu, 3]
+            if b_offmax[iu] == 0.0:
                 # every pebble at the centre (a sphere): no rotation to apply
-                for p in range(b_peb[i], b_peb[i + 1]):
-                    p_pos[p, 0] = b_pos[i, 0]
-                    p_pos[p, 1] = b_pos[i, 1]
-                    p_pos[p, 2] = b_pos[i, 2]
+                for p in range(b_peb[iu], b_peb[i + 1]):
+                    p_pos[p, 0] = b_pos[iu, 0]
+                    p_pos[p, 1] = b_pos[iu, 1]
+                    p_pos[p, 2] = b_pos[iu, 2]
             else:
                 # the rotation matrix once per body: 9 products a pebble instead of a
                 # quaternion rotation's 15 (hundreds of pebbles per clump)
@@ -595,30 +599,30 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
                 r20 = 2.0 * (qx * qz - qw * qy)
                 r21 = 2.0 * (qy * qz + qw * qx)
                 r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
-                bx = b_pos[i, 0]
-                by = b_pos[i, 1]
-                bz = b_pos[i, 2]
-                for p in range(b_peb[i], b_peb[i + 1]):
+                bx = b_pos[iu, 0]
+                by = b_pos[iu, 1]
+                bz = b_pos[iu, 2]
+                for p in range(b_peb[iu], b_peb[i + 1]):
                     ox = p_off[p, 0]
                     oy = p_off[p, 1]
                     oz = p_off[p, 2]
                     p_pos[p, 0] = bx + (r00 * ox + r01 * oy + r02 * oz)
                     p_pos[p, 1] = by + (r10 * ox + r11 * oy + r12 * oz)
                     p_pos[p, 2] = bz + (r20 * ox + r21 * oy + r22 * oz)
-            dx = b_pos[i, 0] - b_ref_pos[i, 0]
-            dy = b_pos[i, 1] - b_ref_pos[i, 1]
-            dz = b_pos[i, 2] - b_ref_pos[i, 2]
+            dx = b_pos[iu, 0] - b_ref_pos[iu, 0]
+            dy = b_pos[iu, 1] - b_ref_pos[iu, 1]
+            dz = b_pos[iu, 2] - b_ref_pos[iu, 2]
             disp = math.sqrt(dx * dx + dy * dy + dz * dz)
             rot = 0.0
-            if b_offmax[i] > 0.0:
-                rw, rx, ry, rz = qmul(b_ref_q[i, 0], -b_ref_q[i, 1], -b_ref_q[i, 2],
-                                      -b_ref_q[i, 3], qw, qx, qy, qz)
+            if b_offmax[iu] > 0.0:
+                rw, rx, ry, rz = qmul(b_ref_q[iu, 0], -b_ref_q[iu, 1], -b_ref_q[iu, 2],
+                                      -b_ref_q[iu, 3], qw, qx, qy, qz)
                 sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
-                rot = b_offmax[i] * 2.0 * math.asin(sv)
-            u += abs(rot - b_rot[i])
+                rot = b_offmax[iu] * 2.0 * math.asin(sv)
+            u += abs(rot - b_rot[iu])
             if u > umax:
                 umax = u
-            b_rot[i] = rot
+            b_rot[iu] = rot
             disp += rot
             if disp > worst:
                 second = worst

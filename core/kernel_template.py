@@ -290,6 +290,7 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
     code is compiled only for such kernels) each slot's geometry is computed here first, as
     ``contacts_geometry`` would, so its rows are read once a step."""
     n = si.shape[0]
+    gu = numba.uint64(g)
     for c in range(c0, c1):
         lo, hi = _chunk(c, n)
         bad = -1
@@ -298,46 +299,49 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
         worst = 0.0
         ws = -1
         for s in range(lo, hi):
+            su = numba.uint64(s)  # (an unsigned index: no negative-index wraparound to compute)
             if gptr is None:
                 worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv,
                                            f_edges, f_verts, me_motion, m_state, live, s_kind,
                                            s_pa, s_pb, f_plane, f_motion, worst, ws)
-            if live[s] == 0:
+            if live[su] == 0:
                 continue  # was and is separated: its force columns are already zero
             if not grouped:
                 # single spheres and planes: no groups pass, so contacts start and end here
-                if si[s, VALID] == 1 and si[s, PREV] == 0:
+                if si[su, VALID] == 1 and si[su, PREV] == 0:
                     _start_contact(s, si, sf, t, step)
-                    si[s, LAW] = 1
-                elif si[s, VALID] == 0 and si[s, PREV] == 1:
+                    si[su, LAW] = 1
+                elif si[su, VALID] == 0 and si[su, PREV] == 1:
                     _end_contact(s, si)
-            live[s] = si[s, VALID]  # what PREV becomes: live at the next step
-            nlive += live[s]
-            if si[s, VALID] == 0 and si[s, PREV] == 0:
+            live[su] = si[su, VALID]  # what PREV becomes: live at the next step
+            nlive += live[su]
+            if si[su, VALID] == 0 and si[su, PREV] == 0:
                 continue
-            if si[s, VALID] == 0 or si[s, LAW] == 0:
-                sf[s, FX] = 0.0
-                sf[s, FY] = 0.0
-                sf[s, FZ] = 0.0
-                sf[s, FN] = 0.0
-                sf[s, TX] = 0.0
-                sf[s, TY] = 0.0
-                sf[s, TZ] = 0.0
-                sf[s, E_T] = 0.0
-                sf[s, E_EL] = 0.0
-                sf[s, P_N] = 0.0
-                si[s, PREV] = si[s, VALID]
+            if si[su, VALID] == 0 or si[su, LAW] == 0:
+                sf[su, FX] = 0.0
+                sf[su, FY] = 0.0
+                sf[su, FZ] = 0.0
+                sf[su, FN] = 0.0
+                sf[su, TX] = 0.0
+                sf[su, TY] = 0.0
+                sf[su, TZ] = 0.0
+                sf[su, E_T] = 0.0
+                sf[su, E_EL] = 0.0
+                sf[su, P_N] = 0.0
+                si[su, PREV] = si[su, VALID]
                 continue
-            si[s, PREV] = 1
-            ba = si[s, BODY_A]
-            bb = si[s, BODY_B]
-            nx = sf[s, NX]
-            ny = sf[s, NY]
-            nz = sf[s, NZ]
-            cpx = sf[s, CPX]
-            cpy = sf[s, CPY]
-            cpz = sf[s, CPZ]
-            delta = sf[s, DELTA]
+            si[su, PREV] = 1
+            ba = si[su, BODY_A]
+            bb = si[su, BODY_B]
+            bau = numba.uint64(ba)
+            bbu = numba.uint64(bb)  # (used only when bb >= 0)
+            nx = sf[su, NX]
+            ny = sf[su, NY]
+            nz = sf[su, NZ]
+            cpx = sf[su, CPX]
+            cpy = sf[su, CPY]
+            cpz = sf[su, CPZ]
+            delta = sf[su, DELTA]
             # Lever arms to the pebbles' surface points along the normal (LAMMPS/LIGGGHTS
             # convention): the tangential force acts at distance r from each pebble centre.
             # Lever arms to the pebbles' surface points along the normal (LAMMPS/LIGGGHTS
@@ -345,42 +349,42 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
             # (vx, vy, vz): relative velocity at mid-step, whose dt-multiple is the exact
             # tangential displacement increment; (ux, uy, uz): predicted at the end of the step,
             # for the normal damping.
-            pa = si[s, A]
+            pa = numba.uint64(si[su, A])
             ra = p_rad[pa]
             sxa = p_pos[pa, 0] - ra * nx
             sya = p_pos[pa, 1] - ra * ny
             sza = p_pos[pa, 2] - ra * nz
-            rx = sxa - b_pos[ba, 0]
-            ry = sya - b_pos[ba, 1]
-            rz = sza - b_pos[ba, 2]
+            rx = sxa - b_pos[bau, 0]
+            ry = sya - b_pos[bau, 1]
+            rz = sza - b_pos[bau, 2]
             rax = rx
             ray = ry
             raz = rz
-            vx = b_vel[ba, 0] + b_omega[ba, 1] * rz - b_omega[ba, 2] * ry
-            vy = b_vel[ba, 1] + b_omega[ba, 2] * rx - b_omega[ba, 0] * rz
-            vz = b_vel[ba, 2] + b_omega[ba, 0] * ry - b_omega[ba, 1] * rx
-            ux = b_vp[ba, 0] + b_wp[ba, 1] * rz - b_wp[ba, 2] * ry
-            uy = b_vp[ba, 1] + b_wp[ba, 2] * rx - b_wp[ba, 0] * rz
-            uz = b_vp[ba, 2] + b_wp[ba, 0] * ry - b_wp[ba, 1] * rx
+            vx = b_vel[bau, 0] + b_omega[bau, 1] * rz - b_omega[bau, 2] * ry
+            vy = b_vel[bau, 1] + b_omega[bau, 2] * rx - b_omega[bau, 0] * rz
+            vz = b_vel[bau, 2] + b_omega[bau, 0] * ry - b_omega[bau, 1] * rx
+            ux = b_vp[bau, 0] + b_wp[bau, 1] * rz - b_wp[bau, 2] * ry
+            uy = b_vp[bau, 1] + b_wp[bau, 2] * rx - b_wp[bau, 0] * rz
+            uz = b_vp[bau, 2] + b_wp[bau, 0] * ry - b_wp[bau, 1] * rx
             if bb >= 0:
-                pb = si[s, B]
+                pb = numba.uint64(si[su, B])
                 rb = p_rad[pb]
-                rx = p_pos[pb, 0] + rb * nx - b_pos[bb, 0]
-                ry = p_pos[pb, 1] + rb * ny - b_pos[bb, 1]
-                rz = p_pos[pb, 2] + rb * nz - b_pos[bb, 2]
-                vx -= b_vel[bb, 0] + b_omega[bb, 1] * rz - b_omega[bb, 2] * ry
-                vy -= b_vel[bb, 1] + b_omega[bb, 2] * rx - b_omega[bb, 0] * rz
-                vz -= b_vel[bb, 2] + b_omega[bb, 0] * ry - b_omega[bb, 1] * rx
-                ux -= b_vp[bb, 0] + b_wp[bb, 1] * rz - b_wp[bb, 2] * ry
-                uy -= b_vp[bb, 1] + b_wp[bb, 2] * rx - b_wp[bb, 0] * rz
-                uz -= b_vp[bb, 2] + b_wp[bb, 0] * ry - b_wp[bb, 1] * rx
-                reff = b_req[ba] * b_req[bb] / (b_req[ba] + b_req[bb])
-                meff = 1.0 / (b_invm[ba] + b_invm[bb])
+                rx = p_pos[pb, 0] + rb * nx - b_pos[bbu, 0]
+                ry = p_pos[pb, 1] + rb * ny - b_pos[bbu, 1]
+                rz = p_pos[pb, 2] + rb * nz - b_pos[bbu, 2]
+                vx -= b_vel[bbu, 0] + b_omega[bbu, 1] * rz - b_omega[bbu, 2] * ry
+                vy -= b_vel[bbu, 1] + b_omega[bbu, 2] * rx - b_omega[bbu, 0] * rz
+                vz -= b_vel[bbu, 2] + b_omega[bbu, 0] * ry - b_omega[bbu, 1] * rx
+                ux -= b_vp[bbu, 0] + b_wp[bbu, 1] * rz - b_wp[bbu, 2] * ry
+                uy -= b_vp[bbu, 1] + b_wp[bbu, 2] * rx - b_wp[bbu, 0] * rz
+                uz -= b_vp[bbu, 2] + b_wp[bbu, 0] * ry - b_wp[bbu, 1] * rx
+                reff = b_req[bau] * b_req[bbu] / (b_req[bau] + b_req[bbu])
+                meff = 1.0 / (b_invm[bau] + b_invm[bbu])
             else:
-                if si[s, KIND] == PLANE:
-                    mot = pl_motion[si[s, WALL]]
+                if si[su, KIND] == PLANE:
+                    mot = pl_motion[si[su, WALL]]
                 else:
-                    mot = me_motion[si[s, WALL]]
+                    mot = me_motion[si[su, WALL]]
                 rx = sxa - m_state[mot, 7] - m_state[mot, 0]
                 ry = sya - m_state[mot, 8] - m_state[mot, 1]
                 rz = sza - m_state[mot, 9] - m_state[mot, 2]
@@ -393,21 +397,21 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
                 ux -= wvx
                 uy -= wvy
                 uz -= wvz
-                reff = b_req[ba]
-                meff = 1.0 / b_invm[ba]
+                reff = b_req[bau]
+                meff = 1.0 / b_invm[bau]
             vn = vx * nx + vy * ny + vz * nz
             ddot = -(ux * nx + uy * ny + uz * nz)
-            if si[s, NEW] == 1:
-                sf[s, V_IMPACT] = ddot
-                si[s, NEW] = 0
-            pr = si[s, PAIR]
+            if si[su, NEW] == 1:
+                sf[su, V_IMPACT] = ddot
+                si[su, NEW] = 0
+            pr = numba.uint64(si[su, PAIR])
             ln = pair_nlaw[pr]
             lt = pair_tlaw[pr]
             pnr = pn[pr]
             ptr_ = pt[pr]
-            hn = sf[s, HN0:HN0 + NHN]
-            ht = sf[s, HT0:HT0 + NHT]
-            f, fe = _normal_force(ln, delta, ddot, sf[s, V_IMPACT], reff, meff, pnr, hn)
+            hn = sf[su, HN0:HN0 + NHN]
+            ht = sf[su, HT0:HT0 + NHT]
+            f, fe = _normal_force(ln, delta, ddot, sf[su, V_IMPACT], reff, meff, pnr, hn)
             fn = f if f > 0.0 else 0.0
             vtx = vx - vn * nx
             vty = vy - vn * ny
@@ -417,9 +421,9 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
             fx = fn * nx + ftx
             fy = fn * ny + fty
             fz = fn * nz + ftz
-            sf[s, FX] = fx
-            sf[s, FY] = fy
-            sf[s, FZ] = fz
+            sf[su, FX] = fx
+            sf[su, FY] = fy
+            sf[su, FZ] = fz
             # This block's sums per body (the body pass adds the blocks in order): the force
             # on A and its torque about A's centre, the reaction on B and its torque about B's
             # centre (the lever arms as computed above). In slot order within the block, so
@@ -440,39 +444,39 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
                 b_acc[g, bb, 3] += ry * gz - rz * gy
                 b_acc[g, bb, 4] += rz * gx - rx * gz
                 b_acc[g, bb, 5] += rx * gy - ry * gx
-            sf[s, FN] = fn
-            sf[s, DDOT] = ddot
+            sf[su, FN] = fn
+            sf[su, DDOT] = ddot
             e_t = _tang_energy(lt, delta, fn, reff, ptr_, ht)
-            sf[s, E_EL] = _normal_energy(ln, delta, reff, pnr, hn) + e_t
+            sf[su, E_EL] = _normal_energy(ln, delta, reff, pnr, hn) + e_t
             # Damping power, booked with the trapezoid rule: the impulse of the force computed
             # at t_n+1 is applied half before and half after t_n+1 (velocity Verlet).
             p_n = (fn - fe) * ddot
-            sf[s, DISS_N] += 0.5 * (sf[s, P_N] + p_n) * dt
-            sf[s, P_N] = p_n
+            sf[su, DISS_N] += 0.5 * (sf[su, P_N] + p_n) * dt
+            sf[su, P_N] = p_n
             # Tangential: work done on the contact (trapezoid of the force over the step's exact
             # displacement increment) minus the change of its stored energy. This is the slip
             # loss plus what an incremental spring gains or loses when kt changes with delta,
             # so the energy balance closes; the law's own slip loss is kept as DISS_SLIP.
-            work = -0.5 * dt * ((sf[s, TX] + ftx) * vtx + (sf[s, TY] + fty) * vty
-                                + (sf[s, TZ] + ftz) * vtz)
-            sf[s, DISS_T] += work - (e_t - sf[s, E_T])
-            sf[s, DISS_SLIP] += dis_t
-            sf[s, TX] = ftx
-            sf[s, TY] = fty
-            sf[s, TZ] = ftz
-            sf[s, E_T] = e_t
+            work = -0.5 * dt * ((sf[su, TX] + ftx) * vtx + (sf[su, TY] + fty) * vty
+                                + (sf[su, TZ] + ftz) * vtz)
+            sf[su, DISS_T] += work - (e_t - sf[su, E_T])
+            sf[su, DISS_SLIP] += dis_t
+            sf[su, TX] = ftx
+            sf[su, TY] = fty
+            sf[su, TZ] = ftz
+            sf[su, E_T] = e_t
             if not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(fz)):
                 bad = s
             if damage:
                 d = pair_dmg[pr]
                 if d >= 0 and fn > dmg_thr[d]:
-                    if si[s, ROW_A] < 0:
+                    if si[su, ROW_A] < 0:
                         need += 1
                     else:
-                        _update_row(si[s, ROW_A], fn, t, cpx, cpy, cpz, ba, b_pos, b_q, d,
+                        _update_row(si[su, ROW_A], fn, t, cpx, cpy, cpz, ba, b_pos, b_q, d,
                                     dmg_par, l_f)
                         if bb >= 0:
-                            _update_row(si[s, ROW_B], fn, t, cpx, cpy, cpz, bb, b_pos, b_q, d,
+                            _update_row(si[su, ROW_B], fn, t, cpx, cpy, cpz, bb, b_pos, b_q, d,
                                         dmg_par, l_f)
         chunk_i[c, 1] = bad
         chunk_i[c, 2] = need

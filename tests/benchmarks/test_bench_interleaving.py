@@ -1,0 +1,38 @@
+"""The benchmark's run order and paired ratios (benchmarks/run.py), on fake codes: no timings."""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+
+import run  # noqa: E402
+
+
+def test_codes_run_in_turn_and_ratios_pair_neighbouring_runs():
+    order = []
+    # the machine is twice as slow during the second repeat: both codes see it
+    speed = iter([1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 2.0])
+
+    def code(name, per_step, start, loop_per_step):
+        def fn(n):
+            order.append((name, n))
+            f = next(speed)
+            return {"wall": f * (start + per_step * n), "cpu": f * 2 * per_step * n,
+                    "loop": f * loop_per_step * n}
+        return fn
+
+    done = run.interleaved({"a": (code("a", 3e-4, 1.0, 2.5e-4), (10, 30)),
+                            "b": (code("b", 2e-4, 0.2, 2e-4), (100, 300))}, repeats=2)
+    assert order == [("a", 10), ("b", 100), ("a", 30), ("b", 300)] * 2
+    runs_a, info_a = done["a"]
+    assert [r["wall"] for r in runs_a[10]] == pytest.approx([1.003, 2.006])
+    assert [x["steps"] for x in info_a] == [10, 30, 10, 30]
+    p = run.paired_ratios(done["a"], done["b"], (10, 30), (100, 300))
+    # every repeat: (3e-4 per step) / (2e-4 per step), whatever the speed of that repeat
+    assert p["wall_all"] == pytest.approx([1.5, 1.5])
+    assert p["wall"] == pytest.approx(1.5)
+    assert p["cpu"] == pytest.approx(1.5)
+    assert p["loop"] == pytest.approx(1.25)
+    assert run.per_step(runs_a, 10, 30)["per_step"] == pytest.approx(3e-4)

@@ -112,13 +112,13 @@ def phases(sim, calls: int) -> dict:
                     b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion,
                     pl_p, pl_n, fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red,
                     pair_dmg, pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa,
-                    s_pb, s_kind, f_plane, f_motion, b_acc):
+                    s_pb, s_kind, f_plane, f_motion, b_acc, s_gap):
         for _ in range(n):
             forces_fn(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
                       b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n,
                       fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg,
                       pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
-                      s_kind, f_plane, f_motion, b_acc)
+                      s_kind, f_plane, f_motion, b_acc, s_gap)
 
     motion, pos0, q0 = s._kinematic_args()
     body_args = (s.gravity, s._accumulators(), s.b_invm, s.b_force,
@@ -131,7 +131,8 @@ def phases(sim, calls: int) -> dict:
                   s.m_state, s.pl_motion, s.me_motion, s.pl_p, s.pl_n, *s._mesh_args(),
                   s.pair_nlaw, s.pair_tlaw, s.pair_red, s.pair_dmg,
                   s.pn, s.pt, s.prd, s.dmg_par, s.dmg_thr, s.l_f, s.chunk_f, s.chunk_i,
-                  s.live, s.s_pa, s.s_pb, s.s_kind, s.f_plane, s.f_motion, s._accumulators())
+                  s.live, s.s_pa, s.s_pb, s.s_kind, s.f_plane, s.f_motion, s._accumulators(),
+                  s.s_gap)
     out = {"slots": int(len(s.si)), "threads": nt}
     runs = (("drift", lambda n: loop_bodies(n, False, True, *body_args)),
             ("gather", lambda n: loop_bodies(n, True, False, *body_args)),

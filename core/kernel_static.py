@@ -242,22 +242,38 @@ def _end_contact(s, si):
 
 
 @numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
-def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
+def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion, s_gap,
+              reach):
     """Whether slot ``s``, apart at the last step, is still apart, from the compact columns
     alone: most pebble-pair candidates of a clump scene are within the skin but apart, and
     their wide slot rows are not read (the memory traffic, not the arithmetic, is what
-    costs)."""
+    costs).
+
+    A pebble pair found apart by ``g`` [m] cannot touch before every pebble together has
+    moved that far: ``reach`` [m] is twice the sum, over the steps since the lists were
+    built, of the largest distance any pebble moved in a step (``ctl_f[C_REACH]``), so the
+    pair is certainly still apart while ``reach < s_gap[s]``, the value of ``reach`` + ``g``
+    when it was last measured, and its pebbles are not read. In a settled bed that is every
+    step; the answer is the one the distance test would give (the test itself decides as
+    soon as ``reach`` has caught up)."""
     su = numba.uint64(s)  # (unsigned indices: no negative-index wraparound to compute)
     if live[su] != 0:
         return False
     if s_kind[su] == 0:
+        if reach < s_gap[su]:
+            return True
         pa = numba.uint64(s_pa[su])
         pb = numba.uint64(s_pb[su])
         dx = p_pos[pa, 0] - p_pos[pb, 0]
         dy = p_pos[pa, 1] - p_pos[pb, 1]
         dz = p_pos[pa, 2] - p_pos[pb, 2]
         lim = p_rad[pa] + p_rad[pb]
-        return dx * dx + dy * dy + dz * dz >= lim * lim
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 < lim * lim:
+            return False
+        # (less 1 nm: the rounding of the distance and of the steps' displacements)
+        s_gap[su] = reach + (math.sqrt(d2) - lim) - 1e-9
+        return True
     if s_kind[su] == 2:
         # a pebble at least its radius from the facet's plane cannot touch the facet
         pa = numba.uint64(s_pa[su])
@@ -271,10 +287,12 @@ def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_mot
 
 @numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
-                   m_state, live, s_kind, s_pa, s_pb, f_plane, f_motion, worst, ws):
+                   m_state, live, s_kind, s_pa, s_pb, f_plane, f_motion, s_gap, reach, worst,
+                   ws):
     """Geometry of slot ``s`` unless :func:`_rejected`; ``live[s]`` becomes 1 when it touches.
     Returns the chunk's largest relative overlap and its slot, updated with this one."""
-    if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion):
+    if _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion, s_gap,
+                 reach):
         return worst, ws
     delta, rmin = _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                             me_motion, m_state)
@@ -289,7 +307,7 @@ def _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
 @numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
-                      f_plane, f_motion, nt=0):
+                      f_plane, f_motion, s_gap, reach, nt=0):
     """All chunks, in parallel, through :func:`_contacts_geometry_chunks` (see :data:`NCALL`;
     ``nt``: threads)."""
     nb = _blocks(nt)
@@ -299,13 +317,13 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
                                   si, sf, p_pos,
                                   p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
                                   m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane,
-                                  f_motion)
+                                  f_motion, s_gap, reach)
 
 
 @numba.njit(cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                               f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
-                              s_kind, f_plane, f_motion):
+                              s_kind, f_plane, f_motion, s_gap, reach):
     """Geometry of every slot not :func:`_rejected`; ``live[s]`` becomes 1 for touching slots
     and stays 1 for slots touching at the last step (their end is processed by the force
     pass, which resets it)."""
@@ -317,7 +335,7 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         for s in range(lo, hi):
             worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                                        f_verts, me_motion, m_state, live, s_kind, s_pa, s_pb,
-                                       f_plane, f_motion, worst, ws)
+                                       f_plane, f_motion, s_gap, reach, worst, ws)
         chunk_f[c, 0] = worst
         chunk_i[c, 0] = ws
 
@@ -408,7 +426,9 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
     chunk_f[c, 1] and chunk_f[c, 2], and each body's rotational part of it (farthest pebble
     offset x angle turned) [m] in ``b_rot``, and in chunk_f[c, 3] the largest displacement of
     a body in this step (its translation plus the change of its rotational part:
-    :func:`watch_margin`'s budget). ``b_vp``/``b_wp`` get the velocities predicted at the end
+    :func:`watch_margin`'s budget), and in chunk_f[c, 4] the farthest any pebble moved in this
+    step (translation plus farthest pebble offset x angle turned in the step: what
+    :func:`_rejected`'s reach adds up). ``b_vp``/``b_wp`` get the velocities predicted at the end
     of the step (half-step velocity + h * old acceleration) for velocity-dependent (damping)
     forces, which makes them second order.
 
@@ -421,6 +441,7 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
         worst = 0.0
         second = 0.0
         umax = 0.0
+        pmax = 0.0
         bad = -1
         for i in range(lo, hi):
             iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
@@ -484,6 +505,11 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
                 continue
             mode = b_mode[iu]
             u = 0.0
+            # the orientation before this step's drift (for the pebbles' displacement bound)
+            ow = b_q[iu, 0]
+            ox = b_q[iu, 1]
+            oy = b_q[iu, 2]
+            oz = b_q[iu, 3]
             if mode == 0:
                 im = b_invm[iu]
                 vx = b_vel[iu, 0] + h * (b_force[iu, 0] * im + gravity[0])
@@ -614,11 +640,17 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
             dz = b_pos[iu, 2] - b_ref_pos[iu, 2]
             disp = math.sqrt(dx * dx + dy * dy + dz * dz)
             rot = 0.0
+            moved = u  # the translation in this step
             if b_offmax[iu] > 0.0:
                 rw, rx, ry, rz = qmul(b_ref_q[iu, 0], -b_ref_q[iu, 1], -b_ref_q[iu, 2],
                                       -b_ref_q[iu, 3], qw, qx, qy, qz)
                 sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
                 rot = b_offmax[iu] * 2.0 * math.asin(sv)
+                rw, rx, ry, rz = qmul(ow, -ox, -oy, -oz, qw, qx, qy, qz)
+                sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
+                moved += b_offmax[iu] * 2.0 * math.asin(sv)
+            if moved > pmax:
+                pmax = moved
             u += abs(rot - b_rot[iu])
             if u > umax:
                 umax = u
@@ -635,6 +667,7 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
             chunk_f[c, 1] = worst
             chunk_f[c, 2] = second
             chunk_f[c, 3] = umax
+            chunk_f[c, 4] = pmax
 
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)

@@ -14,8 +14,8 @@ from producedem.core.layout import (A, B, BODY_A, BODY_B, CID, CPX, CPY, CPZ, DD
     TZ, E_T, DISS_SLIP, P_N,
     L_CID, L_BODY, L_KIND, L_SET, L_GX, L_GY, L_GZ, L_LX, L_LY, L_LZ, L_PF, L_TIME, L_BV, L_BA,
     L_BD, C_T, C_DISS_N, C_DISS_T, C_STEP, C_TARGET, C_PHASE, C_STATUS, C_ROWS, C_ERR_BODY,
-    C_ERR_CONTACT, C_ERR_CODE, C_ERR_STEP, C_FLAGS, C_MAX_OVERLAP, FLAG_GROUPED, FLAG_DAMAGE,
-    FLAG_THREADS,
+    C_ERR_CONTACT, C_ERR_CODE, C_ERR_STEP, C_FLAGS, C_MAX_OVERLAP, C_REACH, FLAG_GROUPED,
+    FLAG_DAMAGE, FLAG_THREADS,
     PHASE_START, PHASE_MID, PHASE_DONE, ST_DONE,
     ST_REBUILD, ST_GROW, ST_ERROR, ERR_NONFINITE, ERR_OVERLAP)
 from producedem.core.motion import motion_state
@@ -263,7 +263,8 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt=0):
+                    chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap,
+                    reach, nt=0):
     """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
     ``kernel_static.NCALL``)."""
     # (at most one block per force accumulator: b_acc is sized for the threads that run)
@@ -276,7 +277,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
                                 dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, b_acc, s_pa,
-                                s_pb, s_kind, f_plane, f_motion, gptr)
+                                s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
 
 
 @numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
@@ -284,7 +285,7 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
                             b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
                             me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
                             pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live,
-                            b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr):
+                            b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach):
     """Contact start and end (without groups), forces, energies and the ledger of every live
     slot. Without groups (single spheres and planes; ``gptr`` is None then, and the geometry
     code is compiled only for such kernels) each slot's geometry is computed here first, as
@@ -303,7 +304,8 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
             if gptr is None:
                 worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv,
                                            f_edges, f_verts, me_motion, m_state, live, s_kind,
-                                           s_pa, s_pb, f_plane, f_motion, worst, ws)
+                                           s_pa, s_pb, f_plane, f_motion, s_gap, reach, worst,
+                                           ws)
             if live[su] == 0:
                 continue  # was and is separated: its force columns are already zero
             if not grouped:
@@ -342,8 +344,6 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
             cpy = sf[su, CPY]
             cpz = sf[su, CPZ]
             delta = sf[su, DELTA]
-            # Lever arms to the pebbles' surface points along the normal (LAMMPS/LIGGGHTS
-            # convention): the tangential force acts at distance r from each pebble centre.
             # Lever arms to the pebbles' surface points along the normal (LAMMPS/LIGGGHTS
             # convention): the tangential force acts at distance r from each pebble centre.
             # (vx, vy, vz): relative velocity at mid-step, whose dt-multiple is the exact
@@ -428,22 +428,22 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
             # on A and its torque about A's centre, the reaction on B and its torque about B's
             # centre (the lever arms as computed above). In slot order within the block, so
             # the sums are deterministic for a given partition into blocks.
-            b_acc[g, ba, 0] += fx
-            b_acc[g, ba, 1] += fy
-            b_acc[g, ba, 2] += fz
-            b_acc[g, ba, 3] += ray * fz - raz * fy
-            b_acc[g, ba, 4] += raz * fx - rax * fz
-            b_acc[g, ba, 5] += rax * fy - ray * fx
+            b_acc[gu, bau, 0] += fx
+            b_acc[gu, bau, 1] += fy
+            b_acc[gu, bau, 2] += fz
+            b_acc[gu, bau, 3] += ray * fz - raz * fy
+            b_acc[gu, bau, 4] += raz * fx - rax * fz
+            b_acc[gu, bau, 5] += rax * fy - ray * fx
             if bb >= 0:
                 gx = -fx
                 gy = -fy
                 gz = -fz
-                b_acc[g, bb, 0] -= fx
-                b_acc[g, bb, 1] -= fy
-                b_acc[g, bb, 2] -= fz
-                b_acc[g, bb, 3] += ry * gz - rz * gy
-                b_acc[g, bb, 4] += rz * gx - rx * gz
-                b_acc[g, bb, 5] += rx * gy - ry * gx
+                b_acc[gu, bbu, 0] -= fx
+                b_acc[gu, bbu, 1] -= fy
+                b_acc[gu, bbu, 2] -= fz
+                b_acc[gu, bbu, 3] += ry * gz - rz * gy
+                b_acc[gu, bbu, 4] += rz * gx - rx * gz
+                b_acc[gu, bbu, 5] += rx * gy - ry * gx
             sf[su, FN] = fn
             sf[su, DDOT] = ddot
             e_t = _tang_energy(lt, delta, fn, reff, ptr_, ht)
@@ -537,8 +537,9 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
             e_verts, pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
-            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc):
+            l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc, s_gap):
     t = ctl_f[C_T]
+    reach = ctl_f[C_REACH]
     step = ctl_i[C_STEP]
     chunk_f[:, 0] = 0.0
     chunk_i[:, 0] = -1
@@ -550,14 +551,15 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     if gptr is not None:  # (None without groups: the branch is not compiled then)
         contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                           me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
-                          f_plane, f_motion, nt)
+                          f_plane, f_motion, s_gap, reach, nt)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                         live, nt)
     contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
-                    chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, nt)
+                    chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap,
+                    reach, nt)
     # Every thread computed its slot range from column 4 while the others ran: the new counts
     # were written to column 5 and become the split of the next pass only now.
     chunk_i[:, 4] = chunk_i[:, 5]
@@ -597,7 +599,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             si, sf, gptr, act,
             pair_nlaw, pair_tlaw, pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr,
             l_i, l_f, chunk_f, chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc,
-            b_rot, w_pairs, w_lim, b_wlim, far_lim, meshes_only):
+            s_gap, b_rot, w_pairs, w_lim, b_wlim, far_lim, meshes_only):
     """Advance until ctl_i[C_TARGET] steps, a rebuild is due, the ledger is full or an error.
 
     Velocity Verlet: kick(dt/2), drift(dt), forces, kick(dt/2). Returns nothing; the status is
@@ -632,7 +634,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
                          b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion,
                          pl_p, pl_n, fv, f_edges, f_verts, e_verts, pair_nlaw, pair_tlaw,
                          pair_red, pair_dmg, pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f,
-                         chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc)
+                         chunk_i, live, s_pa, s_pb, s_kind, f_plane, f_motion, b_acc, s_gap)
             if not ok:
                 ctl_i[C_STATUS] = ST_ERROR
                 return
@@ -682,6 +684,7 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
         d1 = 0.0
         d2 = 0.0
         umax = 0.0
+        pmax = 0.0
         for c in range(NCHUNK):
             a = chunk_f[c, 1]
             b = chunk_f[c, 2]
@@ -691,6 +694,10 @@ def advance(ctl_i, ctl_f, dt, gravity, skin,
             elif a > d2:
                 d2 = a
             umax = max(umax, chunk_f[c, 3])
+            pmax = max(pmax, chunk_f[c, 4])
+        # two pebbles can have closed the gap between them by at most twice the farthest any
+        # pebble moved in this step (_rejected; 1e-12 m for the rounding of that distance)
+        ctl_f[C_REACH] += 2.0 * pmax + 1e-12
         # (the 1e-12 m per step covers the rounding of the slack's own evaluation)
         budget -= 2.0 * umax + abs(wall_disp - wd_old) + 1e-12
         ctl_i[C_PHASE] = PHASE_MID

@@ -31,8 +31,8 @@ L_GX, L_GY, L_GZ, L_LX, L_LY, L_LZ, L_PF, L_TIME, L_BV, L_BA, L_BD = range(11)
 LF = 11
 
 # control arrays
-C_T, C_DISS_N, C_DISS_T, C_DISS_SLIP, C_MAX_OVERLAP = range(5)  # ctl_f
-NCF = 5
+C_T, C_DISS_N, C_DISS_T, C_DISS_SLIP, C_MAX_OVERLAP, C_REACH = range(6)  # ctl_f
+NCF = 6
 (C_STEP, C_TARGET, C_PHASE, C_STATUS, C_ROWS, C_ERR_BODY, C_ERR_CONTACT, C_ERR_CODE,
  C_LOST, C_REBUILDS, C_ERR_STEP, C_FLAGS) = range(12)  # ctl_i
 FLAG_GROUPED, FLAG_DAMAGE = 1, 2  # bits of ctl_i[C_FLAGS]

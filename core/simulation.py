@@ -517,7 +517,7 @@ class Simulation:
         self.ctl_i[L.C_PHASE] = L.PHASE_START
         self.l_i = np.full((self._ledger_cap0, L.LI), -1, dtype=np.int64)
         self.l_f = np.zeros((self._ledger_cap0, L.LF))
-        self.chunk_f = np.zeros((L.NCHUNK, 4))
+        self.chunk_f = np.zeros((L.NCHUNK, 5))
         self.chunk_i = np.zeros((L.NCHUNK, 6), dtype=np.int64)
         # Rebuild watch (see _watch): how far beyond the skin body gaps are tracked.
         self.b_rot = np.zeros(self.nb)
@@ -886,6 +886,15 @@ class Simulation:
         self.s_pb = np.ascontiguousarray(si[:, L.B])
         self.s_kind = si[:, L.KIND].astype(np.int8)
         self.live = (si[:, L.PREV] == 1).astype(np.int8)
+        self._forget_gaps()
+
+    def _forget_gaps(self) -> None:
+        """Measure every apart pebble pair again at the next step (``kernel_static._rejected``:
+        a pair is skipped while the pebbles cannot have closed the gap last measured). Done
+        when the lists are built and before every run, since positions may have been set
+        between runs."""
+        self.s_gap = np.full(len(self.si), -np.inf)
+        self.ctl_f[L.C_REACH] = 0.0
 
     def _placeholder_args(self) -> tuple:
         """``advance``'s arguments before the first rebuild, for their types only: the slot
@@ -919,8 +928,8 @@ class Simulation:
                 self.pair_nlaw, self.pair_tlaw, self.pair_red, self.pair_dmg, self.pn, self.pt,
                 self.prd, self.dmg_par, self.dmg_thr, self.l_i, self.l_f, self.chunk_f,
                 self.chunk_i, self.live, self.s_pa, self.s_pb, self.s_kind, self.f_plane,
-                self.f_motion, self._accumulators(), self.b_rot, self.w_pairs, self.w_lim,
-                self.b_wlim,
+                self.f_motion, self._accumulators(), self.s_gap, self.b_rot, self.w_pairs,
+                self.w_lim, self.b_wlim,
                 self.watch_reach, self.watch_reach > self.skin and len(self.pl_p) == 0
                 and len(self.me_motion) > 0)
 
@@ -1010,6 +1019,7 @@ class Simulation:
         # The kernel's parallel passes make one call per thread (kernel_static.NCALL).
         self.ctl_i[L.C_FLAGS] = self.ctl_i[L.C_FLAGS] % L.FLAG_THREADS + L.FLAG_THREADS * n
         previous = numba.get_num_threads()
+        self._forget_gaps()
         numba.set_num_threads(n)
         try:
             self._advance_loop()
@@ -1196,6 +1206,8 @@ class Simulation:
         for k in self._CK:
             if k in state and not (k == "chunk_i" and state[k].shape != self.chunk_i.shape):
                 setattr(self, k, np.array(state[k]).copy())
+        if len(self.ctl_f) < L.NCF:  # a checkpoint from before ctl_f[C_REACH] (session 7)
+            self.ctl_f = np.concatenate([self.ctl_f, np.zeros(L.NCF - len(self.ctl_f))])
         self.b_acc = None  # (zero whenever a run has returned: nothing to restore)
         self.dt = float(state["dt"])
         # the combined rows are not in the checkpoint: rebuilt from the restored slots, in the

@@ -82,6 +82,9 @@ def run_attributes(scenario: str, params: Mapping[str, object], seed: int | None
         "python_version": sys.version.split()[0],
         "numpy_version": numpy.__version__,
         "numba_version": numba.__version__,
+        # the kernel's force sums are added up per thread, so results are reproducible bit for
+        # bit for a given thread count (scenes below Simulation.PARALLEL_MIN_WORK use one)
+        "numba_num_threads": int(numba.config.NUMBA_NUM_THREADS),
         "platform": platform.platform(),
     }
 

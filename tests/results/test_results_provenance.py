@@ -43,3 +43,6 @@ def test_results_record_the_code_they_were_made_by():
     attrs = run_attributes("drop-test", {"height": 0.1}, seed=0)
     assert attrs["producedem_code"] == code_version()
     assert code_version().endswith("+src." + source_fingerprint())
+    import numba
+
+    assert attrs["numba_num_threads"] == numba.config.NUMBA_NUM_THREADS

@@ -95,8 +95,11 @@ def _first(g, nb):
 
 
 #: Cost of a touching slot in the geometry and force passes relative to a candidate that is
-#: only rejected (measured on 2000 settling spheres: ~40 ns against ~2 ns per slot).
-LIVE_COST = 20
+#: only rejected. Since apart pairs are skipped (:func:`_rejected`) a rejection is a load and a
+#: compare: ``benchmarks/force_split.py`` on 2000 settling spheres (1400 touching) timed the
+#: two blocks of a two-thread split at 54.0 / 49.4 us with 20 (the weight before the skip),
+#: 51.8 / 51.7 with 40 and 51.6 / 51.4 with 60, 49.0 / 54.0 with 100.
+LIVE_COST = 50
 
 
 @numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)

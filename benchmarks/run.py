@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt_
 import json
+import math
 import os
 import platform
 import shutil
@@ -158,7 +159,26 @@ def paired_ratios(a: tuple[dict, list], b: tuple[dict, list], steps_a: tuple[int
         r = [x / y for x, y in zip(pa, pb, strict=True) if x is not None and y]
         out[key] = float(np.median(r)) if r else None
         out[key + "_all"] = r
+        out[key + "_interval"] = median_interval(r)
     return out
+
+
+def median_interval(values: list, confidence: float = 0.95) -> tuple | None:
+    """Distribution-free confidence interval of the median of ``values``: the order statistics
+    (x_(k), x_(n+1-k)) with the largest k for which P(Binomial(n, 1/2) < k) <= (1 - confidence)
+    / 2, as (low, high, coverage). Every repeat's ratio is a draw from how fast the VM happened
+    to be then; the interval says how far the median can be trusted (fewer than 6 repeats reach
+    95 % only as (min, max), whose coverage, 1 - 2^(1-n), is given). None for no values."""
+    n = len(values)
+    if n == 0:
+        return None
+    x = sorted(values)
+    below = [math.comb(n, j) / 2.0 ** n for j in range(n + 1)]  # P(B = j)
+    k = 1
+    while k < (n + 1) // 2 and sum(below[:k + 1]) <= (1.0 - confidence) / 2.0:
+        k += 1
+    coverage = 1.0 - 2.0 * sum(below[:k])
+    return float(x[k - 1]), float(x[n - k]), coverage
 
 
 def own_loop(info: list, steps: tuple[int, int], key: str = "loop") -> float | None:
@@ -336,6 +356,11 @@ def _ratio(peer: str, r: dict, goal: float) -> str:
                  f"next to each other): wall time {_fmt(p['wall'])}; own loop timers "
                  f"{_fmt(p['loop'])}; CPU time {_fmt(p['cpu'])}; by wall time, each repeat: "
                  + ", ".join(_fmt(x) for x in p["wall_all"]))
+        iv = [(name, p.get(key + "_interval")) for name, key in
+              (("wall time", "wall"), ("own loop timers", "loop"), ("CPU time", "cpu"))]
+        text += ("\n\n**Interval of the paired median** (order statistics, coverage in "
+                 "brackets): " + "; ".join(
+                     f"{name} {v[0]:.2f}-{v[1]:.2f} ({v[2]:.0%})" for name, v in iv if v))
     return text
 
 

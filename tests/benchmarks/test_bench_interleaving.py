@@ -36,3 +36,18 @@ def test_codes_run_in_turn_and_ratios_pair_neighbouring_runs():
     assert p["cpu"] == pytest.approx(1.5)
     assert p["loop"] == pytest.approx(1.25)
     assert run.per_step(runs_a, 10, 30)["per_step"] == pytest.approx(3e-4)
+
+
+def test_median_interval_is_the_binomial_order_statistics():
+    # n = 9: P(B <= 1) = 10/512 <= 0.025 < P(B <= 2) = 46/512, so (x_(2), x_(8)) with
+    # coverage 1 - 2 * 10/512
+    lo, hi, cov = run.median_interval([9, 1, 8, 2, 7, 3, 6, 4, 5])
+    assert (lo, hi) == (2, 8)
+    assert cov == pytest.approx(1 - 20 / 512)
+    # n = 5 cannot reach 95 %: (min, max) with 1 - 2/32
+    assert run.median_interval([5, 1, 4, 2, 3]) == (1, 5, pytest.approx(1 - 2 / 32))
+    # n = 20: P(B <= 5) = 21700/2^20 = 0.0207 <= 0.025 < P(B <= 6) = 0.0577: (x_(6), x_(15))
+    lo, hi, cov = run.median_interval(list(range(20)))
+    assert (lo, hi) == (5, 14)
+    assert cov == pytest.approx(1 - 2 * 21700 / 2 ** 20)
+    assert run.median_interval([]) is None

@@ -22,7 +22,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.spatial import cKDTree
 
 from producedem.damage_models.base import OverlapStrategy
 from producedem.damage_models.overlap import OverlapResult, check_inputs, finish, size_order
@@ -31,7 +30,7 @@ if TYPE_CHECKING:
     import trimesh
 
 
-def _nearest_until(tree: cKDTree, areas: np.ndarray, point: np.ndarray, target: float,
+def _nearest_until(tree, areas: np.ndarray, point: np.ndarray, target: float,
                    mean_area: float):
     """Facet indices by distance from ``point`` and their cumulative area, reaching ``target``."""
     n = len(areas)
@@ -54,6 +53,8 @@ def apply_facet(mesh: trimesh.Trimesh, positions: ArrayLike, bv: ArrayLike, ba: 
     ba_after = np.zeros_like(ba)
     if len(centres) == 0 or ba.size == 0:
         return finish("facet", bv, ba, bd, ba_after, owner)
+    from scipy.spatial import cKDTree  # (on use: scipy is slow to import)
+
     tree = cKDTree(centres)
     mean_area = float(areas.mean())
     for j in size_order(ba):

@@ -24,7 +24,10 @@ from pathlib import Path
 
 import numpy as np
 import platformdirs
-import trimesh
+
+from producedem import lazy
+
+trimesh = lazy.module("trimesh")
 
 #: Bumped whenever the builder's output for the same input changes.
 BUILDER_VERSION = 1

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.geometry import _kernels
 from producedem.geometry.mass import (
@@ -24,6 +24,8 @@ from producedem.geometry.mass import (
 )
 from producedem.geometry.meshes import MeshError, check_diameter_value
 from producedem.geometry.voxels import voxelize
+
+trimesh = lazy.module("trimesh")
 
 
 @dataclass(frozen=True)

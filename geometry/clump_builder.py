@@ -24,15 +24,16 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import trimesh
-from scipy.ndimage import distance_transform_edt
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.geometry import _kernels, cache
 from producedem.geometry.clump import Clump, Fidelity, measure_fidelity
 from producedem.geometry.mass import mesh_mass_properties
 from producedem.geometry.meshes import MeshError
 from producedem.geometry.voxels import VoxelGrid, voxelize
+
+trimesh = lazy.module("trimesh")
 
 METHODS = ("greedy", "largest_first")
 
@@ -58,6 +59,8 @@ def _inscribed_radius(grid: VoxelGrid) -> np.ndarray:
     The distance transform gives the distance to the nearest outside cell centre, which is on
     average half a cell beyond the surface.
     """
+    from scipy.ndimage import distance_transform_edt  # (on use: scipy is slow to import)
+
     edt = distance_transform_edt(grid.inside) * grid.h
     return np.where(grid.inside, np.maximum(edt - 0.5 * grid.h, 0.25 * grid.h), 0.0)
 

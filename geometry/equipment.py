@@ -24,10 +24,12 @@ import os
 from pathlib import Path
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.geometry.meshes import UNITS, MeshError
+
+trimesh = lazy.module("trimesh")
 
 
 def _positive(name: str, value: float, high: float = 100.0) -> float:

@@ -11,10 +11,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.geometry import _kernels
+
+trimesh = lazy.module("trimesh")
 
 
 @dataclass(frozen=True)

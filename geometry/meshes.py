@@ -6,9 +6,11 @@ import os
 from pathlib import Path
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.core.errors import ParameterError, ProducedemError
+
+trimesh = lazy.module("trimesh")
 
 #: Length units accepted by :func:`load_mesh`, as metres per file unit.
 UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}

@@ -17,10 +17,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.core.parameters import Parameter, resolve
+
+trimesh = lazy.module("trimesh")
 
 
 @dataclass(frozen=True)

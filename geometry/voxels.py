@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.geometry import _kernels
+
+trimesh = lazy.module("trimesh")
 
 # An irrational fraction of a cell added to the grid origin, so that cell centres do not fall
 # on the symmetric vertices of generated meshes (a ray through a vertex is counted twice).

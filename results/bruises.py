@@ -6,7 +6,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
+
+from producedem import lazy
+
+trimesh = lazy.module("trimesh")
 
 
 @dataclass(frozen=True)

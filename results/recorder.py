@@ -15,14 +15,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import trimesh
 import xarray as xr
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.core.motion import FIXED, ROTATION, fixed, motion_state_py
 from producedem.results import layout
 from producedem.results.bruises import apply_overlap
 from producedem.results.writers import writer_for
+
+trimesh = lazy.module("trimesh")
 
 
 @dataclass(frozen=True)

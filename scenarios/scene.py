@@ -13,11 +13,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
 
+from producedem import lazy
 from producedem.core.errors import ParameterError
 from producedem.materials import PairContact, ProduceType
 from producedem.materials.resolve import pair_contact
+
+trimesh = lazy.module("trimesh")
 
 REPRESENTATIONS = ("clump", "sphere")
 

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import trimesh
+
+if TYPE_CHECKING:
+    import trimesh
 
 
 def pear_profile(height: float, width: float, neck: float, n: int = 64) -> np.ndarray:
@@ -28,6 +32,10 @@ def build(rng: np.random.Generator | None, p: dict) -> trimesh.Trimesh:
     ``p["variation"]`` is the relative spread of aspect and neck drawn from ``rng`` (``None``:
     the nominal pear).
     """
+    # (imported here: producedem imports every plugin when its registry loads, and trimesh
+    # takes ~0.6 s, which a run without pears should not pay)
+    import trimesh
+
     aspect, neck, variation = float(p["aspect"]), float(p["neck"]), float(p["variation"])
     if rng is not None and variation > 0:
         aspect *= 1.0 + variation * rng.uniform(-1, 1)

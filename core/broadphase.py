@@ -372,7 +372,8 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
     ``pl_p``/``pl_n`` current plane points and normals; meshes are searched in their reference
     frame (``ms`` are the motion states, ``me_motion`` each mesh's motion index). Returns
     (slot_i, slot_f, group_ptr). Slots of a group are contiguous; within a group pebble pairs
-    are ordered by (a, b), facets by (pebble, facet).
+    are ordered by (a, b), facets by (pebble, facet). The groups are in body-major order
+    (:func:`_body_major`, :func:`_order_key`).
 
     The pebble-pair and plane slots and the facet slots are two compiled functions called from
     here, so that a scene without meshes never compiles the facet search (about 1.5 s of a
@@ -385,7 +386,46 @@ def build_slots(b_pos, b_rb, b_free, b_mat, b_peb, p_pos, p_rad, skin, pairs, pa
                                         p_pos, p_rad, skin, pair_of, ms, me_motion, me_mat,
                                         me_f0, fv, g_lo, g_dims, g_ptr_off, g_ptr, g_idx_off,
                                         g_idx)
-    return si[:ns].copy(), np.zeros((ns, nf_cols)), gptr[:ng + 1].copy()
+    si, gptr = _body_major(si, gptr, ns, ng, b_pos.shape[0])
+    return si, np.zeros((ns, nf_cols)), gptr
+
+
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def _body_major(si, gptr, ns, ng, nb):
+    """The first ``ns`` slots and ``ng`` groups reordered by their body A, stably: for each
+    body its pebble-pair groups (by body B), then its plane groups (by plane), then its facet
+    groups (by mesh). Returns new (slot_i, group_ptr), the ``GROUP`` column renumbered.
+
+    The kernel's threads take consecutive slot ranges, and the body pass consecutive body
+    ranges: with a body's plane and mesh contacts next to its pair contacts (rather than all
+    walls' slots after all pairs), the bodies a thread's slots read are mostly the ones it
+    moved itself. Two threads on this VM spent up to ~50 us a step moving those bodies' cache
+    lines between the cores (docs/performance.md, session 8)."""
+    start = np.zeros(nb + 1, dtype=np.int64)  # first slot of each body
+    gstart = np.zeros(nb + 1, dtype=np.int64)  # first group of each body
+    for g in range(ng):
+        b = si[gptr[g], L.BODY_A]
+        start[b + 1] += gptr[g + 1] - gptr[g]
+        gstart[b + 1] += 1
+    for b in range(nb):
+        start[b + 1] += start[b]
+        gstart[b + 1] += gstart[b]
+    out = np.empty((ns, L.NI), dtype=np.int64)
+    gout = np.empty(ng + 1, dtype=np.int64)
+    for g in range(ng):
+        b = si[gptr[g], L.BODY_A]
+        s0 = start[b]
+        k = gstart[b]
+        gout[k] = s0
+        for s in range(gptr[g], gptr[g + 1]):
+            for col in range(L.NI):
+                out[s0, col] = si[s, col]
+            out[s0, L.GROUP] = k
+            s0 += 1
+        start[b] = s0
+        gstart[b] = k + 1
+    gout[ng] = ns
+    return out, gout
 
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
@@ -636,26 +676,19 @@ def _mesh_gaps(gap, b_pos, b_rb, ms, me_motion, fv, g_lo, g_dims, g_ptr_off, g_p
 
 @numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _order_key(si, s, out):
-    """The build order of slot ``s`` as a 5-tuple in ``out``: pebble pairs by (body a, body
-    b, pebble a, pebble b), then planes by (body, plane, pebble), then facets by (mesh, body,
-    pebble, facet); every list build_slots returns is sorted by it."""
+    """The build order of slot ``s`` as a 5-tuple in ``out``: by body A, then kind (pebble
+    pairs, planes, facets), then pebble pairs by (body b, pebble a, pebble b), planes by
+    (plane, pebble), facets by (mesh, pebble, facet); every list build_slots returns is sorted
+    by it (:func:`_body_major`)."""
     k = si[s, L.KIND]
-    out[0] = k
+    out[0] = si[s, L.BODY_A]
+    out[1] = k
     if k == L.PP:
-        out[1] = si[s, L.BODY_A]
         out[2] = si[s, L.BODY_B]
-        out[3] = si[s, L.A]
-        out[4] = si[s, L.B]
-    elif k == L.PLANE:
-        out[1] = si[s, L.BODY_A]
-        out[2] = si[s, L.WALL]
-        out[3] = si[s, L.A]
-        out[4] = 0
     else:
-        out[1] = si[s, L.WALL]
-        out[2] = si[s, L.BODY_A]
-        out[3] = si[s, L.A]
-        out[4] = si[s, L.B]
+        out[2] = si[s, L.WALL]
+    out[3] = si[s, L.A]
+    out[4] = si[s, L.B] if k != L.PLANE else 0
 
 
 @numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)

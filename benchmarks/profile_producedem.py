@@ -90,7 +90,10 @@ def phases(sim, calls: int) -> dict:
     included it). The passes: ``drift`` (opening kick + drift of the body pass), ``gather``
     (force sums + closing kick), ``body_pass`` (both, as the kernel runs them between two
     steps), ``forces`` (geometry, groups, forces: ``_forces``). The state moves on meanwhile
-    (dt = 0 for the body passes, so the bodies stay put); only the times are of interest."""
+    (dt = 0 for the body passes, so the bodies stay put); only the times are of interest.
+    ``body_pass_and_forces``: the body pass and the force pass in turn; on several threads
+    it can exceed the sum of the two alone by the cost of moving the bodies' cache lines
+    between the cores (docs/performance.md, session 8)."""
     k, s = sim._kernel, sim
     nt = int(s.ctl_i[L.C_FLAGS]) // L.FLAG_THREADS
     bodies = k.bodies
@@ -120,6 +123,14 @@ def phases(sim, calls: int) -> dict:
                       pn, pt, prd, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, s_pa, s_pb,
                       s_kind, f_plane, f_motion, b_acc, s_gap)
 
+    @numba.njit
+    def loop_step(n, body_args, force_args):
+        # the two passes in turn, as a step runs them: what each thread's force block reads
+        # was just written by the body pass's split of the bodies, and the other way round
+        for _ in range(n):
+            loop_bodies(1, True, True, *body_args)
+            loop_forces(1, *force_args)
+
     motion, pos0, q0 = s._kinematic_args()
     body_args = (s.gravity, s._accumulators(), s.b_invm, s.b_force,
                  s.b_torque, s.b_mode, motion, s.b_pos, s.b_vel, s.b_q, s.b_L, s.b_omega,
@@ -137,7 +148,8 @@ def phases(sim, calls: int) -> dict:
     runs = (("drift", lambda n: loop_bodies(n, False, True, *body_args)),
             ("gather", lambda n: loop_bodies(n, True, False, *body_args)),
             ("body_pass", lambda n: loop_bodies(n, True, True, *body_args)),
-            ("forces", lambda n: loop_forces(n, *force_args)))
+            ("forces", lambda n: loop_forces(n, *force_args)),
+            ("body_pass_and_forces", lambda n: loop_step(n, body_args, force_args)))
     for name, fn in runs:
         fn(2)
         t0, c0 = time.perf_counter(), time.process_time()

@@ -3,7 +3,7 @@
 Usage::
 
     python benchmarks/force_split.py [--n 2000] [--settle 3000] [--threads 2]
-                                     [--live-cost 20 40 60 100]
+                                     [--live-cost 20 40 50 60 100]
 
 Builds the settling box in-process, runs ``--settle`` steps on one thread, then, for each
 weight of a touching slot against an apart one (``kernel_static.LIVE_COST`` is the kernel's),
@@ -33,7 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--n", type=int, default=2000)
     p.add_argument("--settle", type=int, default=3000)
     p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--live-cost", type=int, nargs="+", default=[ks.LIVE_COST, 40, 60, 100])
+    p.add_argument("--live-cost", type=int, nargs="+",
+                   default=sorted({ks.LIVE_COST, 20, 40, 50, 60, 100}))
     a = p.parse_args(argv)
     numba.set_num_threads(1)
     sim = sb.build({"n_particles": a.n, "steps": 10, "dt": 2e-5, "representation": "sphere",

@@ -647,13 +647,10 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
             rot = 0.0
             moved = u  # the translation in this step
             if b_offmax[iu] > 0.0:
-                rw, rx, ry, rz = qmul(b_ref_q[iu, 0], -b_ref_q[iu, 1], -b_ref_q[iu, 2],
-                                      -b_ref_q[iu, 3], qw, qx, qy, qz)
-                sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
-                rot = b_offmax[iu] * 2.0 * math.asin(sv)
-                rw, rx, ry, rz = qmul(ow, -ox, -oy, -oz, qw, qx, qy, qz)
-                sv = min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0)
-                moved += b_offmax[iu] * 2.0 * math.asin(sv)
+                # (x 2 inside _turned or outside: exact either way)
+                rot = b_offmax[iu] * _turned(b_ref_q[iu, 0], b_ref_q[iu, 1], b_ref_q[iu, 2],
+                                             b_ref_q[iu, 3], qw, qx, qy, qz)
+                moved += b_offmax[iu] * _turned(ow, ox, oy, oz, qw, qx, qy, qz)
             if moved > pmax:
                 pmax = moved
             u += abs(rot - b_rot[iu])

@@ -15,7 +15,7 @@ from producedem.core.layout import (A, B, BODY_A, BODY_B, CID, CPX, CPY, CPZ, DD
     L_CID, L_BODY, L_KIND, L_SET, L_GX, L_GY, L_GZ, L_LX, L_LY, L_LZ, L_PF, L_TIME, L_BV, L_BA,
     L_BD, C_T, C_DISS_N, C_DISS_T, C_STEP, C_TARGET, C_PHASE, C_STATUS, C_ROWS, C_ERR_BODY,
     C_ERR_CONTACT, C_ERR_CODE, C_ERR_STEP, C_FLAGS, C_MAX_OVERLAP, C_REACH, FLAG_GROUPED,
-    FLAG_DAMAGE, FLAG_THREADS,
+    FLAG_DAMAGE, FLAG_ENERGY, FLAG_THREADS,
     PHASE_START, PHASE_MID, PHASE_DONE, ST_DONE,
     ST_REBUILD, ST_GROW, ST_ERROR, ERR_NONFINITE, ERR_OVERLAP)
 from producedem.core.motion import motion_state
@@ -258,8 +258,34 @@ def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
         l_f[row, L_BD] = bd
 
 
+@numba.njit(forceinline=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+def _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, ht, ftx, fty, ftz,
+                 vtx, vty, vtz, dis_t):
+    """The energy bookkeeping of acting slot ``su`` after its forces (``energy_bookkeeping``):
+    stored elastic energy, the normal damping's and the tangential law's dissipation [J]."""
+    e_t = _tang_energy(lt, delta, fn, reff, ptr_, ht)
+    sf[su, E_EL] = _normal_energy(ln, delta, reff, pnr, hn) + e_t
+    # Damping power, booked with the trapezoid rule: the impulse of the force computed
+    # at t_n+1 is applied half before and half after t_n+1 (velocity Verlet).
+    p_n = (fn - fe) * ddot
+    sf[su, DISS_N] += 0.5 * (sf[su, P_N] + p_n) * dt
+    sf[su, P_N] = p_n
+    # Tangential: work done on the contact (trapezoid of the force over the step's exact
+    # displacement increment) minus the change of its stored energy. This is the slip
+    # loss plus what an incremental spring gains or loses when kt changes with delta,
+    # so the energy balance closes; the law's own slip loss is kept as DISS_SLIP.
+    work = -0.5 * dt * ((sf[su, TX] + ftx) * vtx + (sf[su, TY] + fty) * vty
+                        + (sf[su, TZ] + ftz) * vtz)
+    sf[su, DISS_T] += work - (e_t - sf[su, E_T])
+    sf[su, DISS_SLIP] += dis_t
+    sf[su, TX] = ftx
+    sf[su, TY] = fty
+    sf[su, TZ] = ftz
+    sf[su, E_T] = e_t
+
+
 @numba.njit(cache=True, parallel=True, error_model='numpy', no_cfunc_wrapper=True)
-def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
+def contacts_forces(grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
@@ -272,7 +298,7 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
     n = si.shape[0]
     for g in numba.prange(nb):
         _contacts_forces_chunks(_balanced(g, nb, n, chunk_i), _balanced(g + 1, nb, n, chunk_i),
-                                numba.int64(g), grouped, damage,
+                                numba.int64(g), grouped, damage, energy,
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
@@ -281,11 +307,11 @@ def contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b
 
 
 @numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
-def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos,
-                            b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
-                            me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw,
-                            pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live,
-                            b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach):
+def _contacts_forces_chunks(c0, c1, g, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad,
+                            b_pos, b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state,
+                            pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
+                            pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i,
+                            live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach):
     """Contact start and end (without groups), forces, energies and the ledger of every live
     slot. Without groups (single spheres and planes; ``gptr`` is None then, and the geometry
     code is compiled only for such kernels) each slot's geometry is computed here first, as
@@ -446,25 +472,9 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, si, sf, dt, t, step, p_p
                 b_acc[gu, bbu, 5] += rx * gy - ry * gx
             sf[su, FN] = fn
             sf[su, DDOT] = ddot
-            e_t = _tang_energy(lt, delta, fn, reff, ptr_, ht)
-            sf[su, E_EL] = _normal_energy(ln, delta, reff, pnr, hn) + e_t
-            # Damping power, booked with the trapezoid rule: the impulse of the force computed
-            # at t_n+1 is applied half before and half after t_n+1 (velocity Verlet).
-            p_n = (fn - fe) * ddot
-            sf[su, DISS_N] += 0.5 * (sf[su, P_N] + p_n) * dt
-            sf[su, P_N] = p_n
-            # Tangential: work done on the contact (trapezoid of the force over the step's exact
-            # displacement increment) minus the change of its stored energy. This is the slip
-            # loss plus what an incremental spring gains or loses when kt changes with delta,
-            # so the energy balance closes; the law's own slip loss is kept as DISS_SLIP.
-            work = -0.5 * dt * ((sf[su, TX] + ftx) * vtx + (sf[su, TY] + fty) * vty
-                                + (sf[su, TZ] + ftz) * vtz)
-            sf[su, DISS_T] += work - (e_t - sf[su, E_T])
-            sf[su, DISS_SLIP] += dis_t
-            sf[su, TX] = ftx
-            sf[su, TY] = fty
-            sf[su, TZ] = ftz
-            sf[su, E_T] = e_t
+            if energy:
+                _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, ht,
+                             ftx, fty, ftz, vtx, vty, vtz, dis_t)
             if not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(fz)):
                 bad = s
             if damage:
@@ -545,6 +555,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     chunk_i[:, 0] = -1
     grouped = (ctl_i[C_FLAGS] & FLAG_GROUPED) != 0
     damage = (ctl_i[C_FLAGS] & FLAG_DAMAGE) != 0
+    energy = (ctl_i[C_FLAGS] & FLAG_ENERGY) != 0
     nt = ctl_i[C_FLAGS] // FLAG_THREADS
     # With clumps or meshes every slot's geometry must be known before the groups pass; without
     # them the force pass computes it (one pass over the rows instead of two).
@@ -554,7 +565,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
                           f_plane, f_motion, s_gap, reach, nt)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                         live, nt)
-    contacts_forces(grouped, damage, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
+    contacts_forces(grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,

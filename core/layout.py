@@ -36,6 +36,7 @@ NCF = 6
 (C_STEP, C_TARGET, C_PHASE, C_STATUS, C_ROWS, C_ERR_BODY, C_ERR_CONTACT, C_ERR_CODE,
  C_LOST, C_REBUILDS, C_ERR_STEP, C_FLAGS) = range(12)  # ctl_i
 FLAG_GROUPED, FLAG_DAMAGE = 1, 2  # bits of ctl_i[C_FLAGS]
+FLAG_ENERGY = 4  # energy bookkeeping of the contacts on (Simulation(energy_bookkeeping=...))
 FLAG_THREADS = 8  # ctl_i[C_FLAGS] // FLAG_THREADS: threads the kernel runs on
 NCI = 12
 

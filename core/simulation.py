@@ -146,6 +146,12 @@ class Simulation:
         ``_watch``): None is the larger of 4 skins and half the largest bounding radius; 0 (or
         anything up to the skin) is the plain Verlet rule, a rebuild as soon as the two largest
         displacements pass the skin. Results do not depend on it, only the number of rebuilds.
+    energy_bookkeeping : bool
+        Book every acting contact's stored elastic energy and its normal-damping and friction
+        losses each step (default True; :meth:`energies`, the energy balance). False skips that
+        work in the force pass (about a tenth of it, docs/performance.md) for runs that need no
+        energies, as LIGGGHTS and PFC3D do unless asked: the motion is bit for bit the same,
+        and :meth:`energies` gives NaN for the elastic, dissipated and total energies.
     """
 
     PARALLEL_MIN_WORK = 1500
@@ -160,7 +166,8 @@ class Simulation:
                  max_impact_speed: float = 3.0, steps_per_contact: int = 100,
                  rayleigh_fraction: float = 0.2, skin: float | None = None,
                  ledger_capacity: int = 1024, threads: int | None = None,
-                 max_overlap: float = 0.2, rebuild_watch: float | None = None) -> None:
+                 max_overlap: float = 0.2, rebuild_watch: float | None = None,
+                 energy_bookkeeping: bool = True) -> None:
         self.gravity = _vec3(gravity, "gravity")
         self._dt_user = None if dt is None else _positive(dt, "dt", "s")
         self.max_impact_speed = _positive(max_impact_speed, "max_impact_speed", "m/s")
@@ -177,6 +184,8 @@ class Simulation:
         if threads is not None and not (isinstance(threads, int) and threads >= 1):
             raise ParameterError(f"threads = {threads!r} must be a positive integer or None")
         self.threads = threads
+        self._ready = False
+        self.energy_bookkeeping = energy_bookkeeping
         self.b_acc = None  # the force pass's sums per body (_accumulators)
         self._materials: dict[str, int] = {}
         self._b = _Bodies()
@@ -194,6 +203,20 @@ class Simulation:
         if not isinstance(name, str) or not name:
             raise ParameterError(f"material = {name!r} must be a non-empty string")
         return self._materials.setdefault(name, len(self._materials))
+
+    @property
+    def energy_bookkeeping(self) -> bool:
+        """Whether the contacts book their energies (the constructor's argument)."""
+        return self._energy
+
+    @energy_bookkeeping.setter
+    def energy_bookkeeping(self, value: bool) -> None:
+        if not isinstance(value, bool | np.bool_):
+            raise ParameterError(f"energy_bookkeeping = {value!r} must be True or False")
+        if self._ready:
+            raise ParameterError("energy_bookkeeping must be set before the first run (the "
+                                 "energy sums must cover the whole run)")
+        self._energy = bool(value)
 
     def _check_open(self):
         if self._ready:
@@ -527,7 +550,8 @@ class Simulation:
         self._kernel = codegen.load_kernel(self._nlaws, self._tlaws, self._reds, self._dsets)
         grouped = bool(counts.max() > 1 or len(self._meshes) > 0)
         self.ctl_i[L.C_FLAGS] = (L.FLAG_GROUPED if grouped else 0) | \
-            (L.FLAG_DAMAGE if self._dsets else 0)
+            (L.FLAG_DAMAGE if self._dsets else 0) | \
+            (L.FLAG_ENERGY if self.energy_bookkeeping else 0)
         self._set_kinematic(0.0)
         self.b_vp = self.b_vel.copy()
         self.b_wp = self.b_omega.copy()
@@ -1134,7 +1158,8 @@ class Simulation:
         minus the change of its stored energy, i.e. Coulomb slip plus the energy an incremental
         spring gains or loses as its stiffness changes with the overlap; ``slip``: the law's own
         slip loss, a part of it), and the total (kinetic + potential + elastic + normal +
-        friction). Fixed and kinematic bodies are excluded."""
+        friction). Fixed and kinematic bodies are excluded. With ``energy_bookkeeping=False``
+        the contacts book nothing: elastic, the dissipated energies and the total are NaN."""
         self.prepare()
         f = self.b_mode == 0
         kt = 0.5 * float(np.sum(self.b_mass[f] * np.sum(self.b_vel[f] ** 2, axis=1)))
@@ -1144,10 +1169,13 @@ class Simulation:
             p = r.T @ self.b_L[i]
             kr += 0.5 * float(np.sum(p * p / self.b_inertia[i]))
         pot = -float(np.sum(self.b_mass[f] * (self.b_pos[f] @ self.gravity)))
-        el = float(np.sum(self.sf[:, L.E_EL]))
-        dn = float(self.ctl_f[L.C_DISS_N] + np.sum(self.sf[:, L.DISS_N]))
-        dtt = float(self.ctl_f[L.C_DISS_T] + np.sum(self.sf[:, L.DISS_T]))
-        slip = float(self.ctl_f[L.C_DISS_SLIP] + np.sum(self.sf[:, L.DISS_SLIP]))
+        if self.energy_bookkeeping:
+            el = float(np.sum(self.sf[:, L.E_EL]))
+            dn = float(self.ctl_f[L.C_DISS_N] + np.sum(self.sf[:, L.DISS_N]))
+            dtt = float(self.ctl_f[L.C_DISS_T] + np.sum(self.sf[:, L.DISS_T]))
+            slip = float(self.ctl_f[L.C_DISS_SLIP] + np.sum(self.sf[:, L.DISS_SLIP]))
+        else:  # not booked by the contacts (energy_bookkeeping=False)
+            el = dn = dtt = slip = math.nan
         return {"kinetic_translational": kt, "kinetic_rotational": kr, "kinetic": kt + kr,
                 "potential": pot, "elastic": el, "dissipated_normal": dn,
                 "dissipated_friction": dtt, "dissipated_slip": slip,
@@ -1187,6 +1215,7 @@ class Simulation:
         out = {k: getattr(self, k).copy() for k in self._CK}
         out["dt"] = np.array(self.dt)
         out["n_bodies"] = np.array(self.nb)
+        out["energy_bookkeeping"] = np.array(self.energy_bookkeeping)
         return out
 
     def restore(self, state: Mapping[str, np.ndarray]) -> None:
@@ -1203,9 +1232,18 @@ class Simulation:
         if int(state["n_bodies"]) != self.nb:
             raise ParameterError(f"checkpoint has {int(state['n_bodies'])} bodies, this "
                                  f"simulation {self.nb}")
+        flags = int(self.ctl_i[L.C_FLAGS])
+        # (checkpoints from before the switch, session 9, were all made with it on)
+        booked = bool(state["energy_bookkeeping"]) if "energy_bookkeeping" in state else True
+        if booked != self.energy_bookkeeping:
+            raise ParameterError(
+                f"energy_bookkeeping = {self.energy_bookkeeping!r}, but the checkpoint was made "
+                f"with energy_bookkeeping = {booked!r}: its energy sums would not add up; "
+                "set up the Simulation as the checkpointed one was")
         for k in self._CK:
             if k in state and not (k == "chunk_i" and state[k].shape != self.chunk_i.shape):
                 setattr(self, k, np.array(state[k]).copy())
+        self.ctl_i[L.C_FLAGS] = flags
         if len(self.ctl_f) < L.NCF:  # a checkpoint from before ctl_f[C_REACH] (session 7)
             self.ctl_f = np.concatenate([self.ctl_f, np.zeros(L.NCF - len(self.ctl_f))])
         self.b_acc = None  # (zero whenever a run has returned: nothing to restore)

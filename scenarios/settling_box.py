@@ -44,6 +44,9 @@ PARAMETERS = (
     Parameter("damping", "-", False, type=bool,
               description="add Kuwabara-Kono damping (eq 3.3/3.5) to the Hertz normal law"),
     Parameter("seed", "-", 0, 0, 2**31 - 1, "seed of the clump orientations", type=int),
+    Parameter("energy", "-", True, type=bool,
+              description="book the contacts' elastic and dissipated energies every step "
+                          "(Simulation energy_bookkeeping; false: NaN energies, less work)"),
 )
 
 
@@ -80,7 +83,8 @@ def build(params: dict) -> Simulation:
     """The settling-box Simulation for checked ``params``."""
     n = int(params["n_particles"])
     dt = float(params["dt"]) or None
-    sim = Simulation(gravity=(0.0, 0.0, -9.81), dt=dt, max_impact_speed=1.0)
+    sim = Simulation(gravity=(0.0, 0.0, -9.81), dt=dt, max_impact_speed=1.0,
+                     energy_bookkeeping=bool(params.get("energy", True)))
     normal = "kuwabara_kono" if params["damping"] else "hertz"
     aw = {"E_star": APPLE_WALL["E_star"]}
     aa = {"E_star": APPLE_APPLE["E_star"]}

@@ -3,7 +3,8 @@
 Usage::
 
     python benchmarks/run.py [--quick] [--sizes 500 2000 5000 20000] [--repeats 3]
-                             [--only liggghts yade scaling] [--no-damping] [--out DIR]
+                             [--only liggghts yade scaling] [--no-damping] [--no-energy]
+                             [--out DIR]
 
 Per-step cost of a code is measured on whole processes: the wall time of a run of ``n2`` steps
 minus that of a run of ``n1`` steps, divided by ``n2 - n1`` (2000 and 6000 by default), so
@@ -64,6 +65,7 @@ class Settings:
     threads: int
     work: Path
     threading_layer: str = ""
+    energy: bool = True
 
 
 # ----------------------------------------------------------------------------------------------
@@ -207,7 +209,9 @@ def run_producedem(n: int, steps: int, cfg: Settings, extra: dict) -> dict:
     cfg.work.mkdir(parents=True, exist_ok=True)
     out = cfg.work / f"producedem_{n}_{steps}.nc"
     out.unlink(missing_ok=True)
-    cmd = producedem_command(n, steps, out, {"damping": str(cfg.damping).lower(), **extra})
+    cmd = producedem_command(n, steps, out, {"damping": str(cfg.damping).lower(),
+                                             **({} if cfg.energy else {"energy": "false"}),
+                                             **extra})
     env = dict(os.environ, NUMBA_NUM_THREADS=str(cfg.threads))
     if cfg.threading_layer:
         env["NUMBA_THREADING_LAYER"] = cfg.threading_layer
@@ -388,7 +392,9 @@ def report(res: dict) -> str:
            f"- per-step cost = [t(n2) - t(n1)] / (n2 - n1) of whole processes; fastest and "
            f"median of {s['repeats']} runs each; dt = {DT:g} s; normal damping {damping}",
            f"- producedem: NUMBA_NUM_THREADS={s['threads']}, Numba threading layer "
-           f"{s.get('threading_layer') or 'default'}", ""]
+           f"{s.get('threading_layer') or 'default'}; contact energy bookkeeping "
+           f"{'on' if s.get('energy', True) else 'off (--no-energy: the work LIGGGHTS does)'}",
+           ""]
     if "liggghts" in res:
         r = res["liggghts"]
         out += ["## Spheres: producedem vs LIGGGHTS-PUBLIC", "",
@@ -449,6 +455,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-damping", dest="damping", action="store_false",
                    help="elastic Hertz (producedem's settling-box default) instead of the "
                         "apple damping")
+    p.add_argument("--no-energy", dest="energy", action="store_false",
+                   help="producedem without its contact energy bookkeeping (--set energy=false; "
+                        "the peers book no energies either)")
     p.add_argument("--procs", type=int, default=2, help="LIGGGHTS MPI ranks")
     p.add_argument("--threads", type=int, default=2, help="Yade and producedem threads")
     p.add_argument("--threading-layer", default="omp",
@@ -474,7 +483,8 @@ def main(argv: list[str] | None = None) -> int:
                    repeats=a.repeats or (1 if a.quick else 3),
                    settle=a.settle if a.settle is not None else (2500 if a.quick else 5000),
                    damping=a.damping, procs=a.procs, threads=a.threads, work=a.out / "work",
-                   threading_layer="" if a.threading_layer == "default" else a.threading_layer)
+                   threading_layer="" if a.threading_layer == "default" else a.threading_layer,
+                   energy=a.energy)
     sizes = a.sizes or ([500, 2000] if a.quick else [500, 2000, 5000, 20000])
     cfg.work.mkdir(parents=True, exist_ok=True)
     with_pd = not a.peers_only

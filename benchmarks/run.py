@@ -183,6 +183,23 @@ def median_interval(values: list, confidence: float = 0.95) -> tuple | None:
     return float(x[k - 1]), float(x[n - k]), coverage
 
 
+def outside_loop(runs: dict[int, list[dict]], info: list, steps: tuple[int, int]) -> dict | None:
+    """What each process spent outside its own loop timer (start-up, compile or cache loading,
+    output, exit) [s]: whole-process wall time less the loop time, over all runs of both step
+    counts. A whole-process per-step cost is a difference of two runs, so the spread of this
+    overhead (``max - min``) divided by ``n2 - n1`` bounds how far the wall-time figures can
+    be off from the loop's cost (``per_step`` [s]). None when the code reports no loop time."""
+    over = []
+    for n in steps:
+        loops = [x.get("loop") for x in info if x["steps"] == n]
+        for r, lp in zip(runs[n], loops, strict=True):
+            if lp is None:
+                return None
+            over.append(r["wall"] - lp)
+    lo, hi = min(over), max(over)
+    return {"min": lo, "max": hi, "per_step": (hi - lo) / (steps[1] - steps[0])}
+
+
 def own_loop(info: list, steps: tuple[int, int], key: str = "loop") -> float | None:
     """Per-step cost [s] from a code's own timing of its time loop (fastest runs)."""
     best = {}
@@ -256,10 +273,12 @@ def bench_liggghts(n: int, cfg: Settings, with_producedem: bool) -> dict:
         runs, info = done["producedem"]
         res["producedem"] = {**per_step(runs, *cfg.steps),
                              "per_step_loop": own_loop(info, cfg.steps),
+                             "outside_loop": outside_loop(runs, info, cfg.steps),
                              "final_state": info[-1]["state"],
                              "command": " ".join(map(str, info[-1]["command"]))}
     runs, info = done["liggghts"]
     res["liggghts"] = {**per_step(runs, *cfg.steps), "per_step_loop": own_loop(info, cfg.steps),
+                       "outside_loop": outside_loop(runs, info, cfg.steps),
                        "command": " ".join(map(str, info[-1]["command"]))}
     res["load_after"] = load()
     if with_producedem:
@@ -309,10 +328,12 @@ def bench_yade(n: int, cfg: Settings, with_producedem: bool) -> dict:
     if with_producedem:
         runs, info = done["producedem"]
         res["producedem"] = {**per_step(runs, *total), "per_step_loop": own_loop(info, total),
+                             "outside_loop": outside_loop(runs, info, total),
                              "final_state": info[-1]["state"],
                              "command": " ".join(map(str, info[-1]["command"]))}
     runs, info = done["yade"]
     res["yade"] = {**per_step(runs, *cfg.steps), "per_step_loop": own_loop(info, cfg.steps),
+                   "outside_loop": outside_loop(runs, info, cfg.steps),
                    "settled_state": settle["state"], "final_state": info[-1]["state"],
                    "command": " ".join(map(str, info[-1]["command"]))}
     res["load_after"] = load()
@@ -365,7 +386,36 @@ def _ratio(peer: str, r: dict, goal: float) -> str:
         text += ("\n\n**Interval of the paired median** (order statistics, coverage in "
                  "brackets): " + "; ".join(
                      f"{name} {v[0]:.2f}-{v[1]:.2f} ({v[2]:.0%})" for name, v in iv if v))
+    spread = _outside_text(r, ("producedem", key), ("producedem", peer))
+    if spread:
+        text += "\n\n" + spread
     return text
+
+
+def _outside_text(r: dict, keys: tuple[str, ...], names: tuple[str, ...]) -> str:
+    """The report's line on time spent outside the loop timers (:func:`outside_loop`), and
+    which per-step measure it leaves trustworthy."""
+    parts = []
+    worst = 0.0
+    for k, name in zip(keys, names, strict=True):
+        o = r.get(k, {}).get("outside_loop")
+        if o is None:
+            continue
+        loop = r[k].get("per_step_loop")
+        rel = o["per_step"] / loop if loop else float("inf")
+        worst = max(worst, rel)
+        parts.append(f"{name} {o['min']:.2f}-{o['max']:.2f} s, i.e. up to "
+                     f"{o['per_step'] * 1e6:,.0f} µs a step ({rel:.0%} of its loop's per-step "
+                     f"cost)")
+    if not parts:
+        return ""
+    verdict = ("the whole-process wall and CPU ratios are not to be trusted in this run; the "
+               "own loop timers are" if worst > 0.25 else
+               "small enough for the whole-process ratios to be read too")
+    return ("**Outside the loop timers** (start-up, cache loading, output, exit: wall less "
+            "loop time, over all runs; its spread divided by the difference of the step counts "
+            "is how far a whole-process per-step figure can be off): " + "; ".join(parts)
+            + f": {verdict}.")
 
 
 def _div(a, b):

@@ -51,3 +51,28 @@ def test_median_interval_is_the_binomial_order_statistics():
     assert (lo, hi) == (5, 14)
     assert cov == pytest.approx(1 - 2 * 21700 / 2 ** 20)
     assert run.median_interval([]) is None
+
+
+def test_outside_loop_spread_and_verdict():
+    # start-up 2.0-2.6 s around a loop of 1e-4 s a step: over 4000 steps a spread of 0.6 s
+    # is 150 us a step, more than the loop's own 100 us: the wall ratios are flagged
+    runs = {2000: [{"wall": 2.0 + 0.2}, {"wall": 2.6 + 0.2}],
+            6000: [{"wall": 2.3 + 0.6}, {"wall": 2.1 + 0.6}]}
+    info = [{"steps": 2000, "loop": 0.2}, {"steps": 6000, "loop": 0.6},
+            {"steps": 2000, "loop": 0.2}, {"steps": 6000, "loop": 0.6}]
+    o = run.outside_loop(runs, info, (2000, 6000))
+    assert (o["min"], o["max"]) == pytest.approx((2.0, 2.6))
+    assert o["per_step"] == pytest.approx(0.6 / 4000)
+    peer = {"min": 0.30, "max": 0.34, "per_step": 0.04 / 4000}
+    r = {"producedem": {"per_step": 1e-4, "per_step_loop": 1e-4, "cpu_per_step": 2e-4,
+                        "outside_loop": o},
+         "liggghts": {"per_step": 1e-4, "per_step_loop": 1e-4, "cpu_per_step": 2e-4,
+                      "outside_loop": peer}}
+    text = run._ratio("LIGGGHTS", r, 1.0)
+    assert "producedem 2.00-2.60 s, i.e. up to 150 µs a step (150% of" in text
+    assert "LIGGGHTS 0.30-0.34 s, i.e. up to 10 µs a step (10% of" in text
+    assert "not to be trusted in this run" in text
+    r["producedem"]["outside_loop"] = {"min": 2.0, "max": 2.04, "per_step": 0.04 / 4000}
+    assert "small enough for the whole-process ratios" in run._ratio("LIGGGHTS", r, 1.0)
+    # a code without a loop timer has no such line
+    assert run.outside_loop(runs, [dict(x, loop=None) for x in info], (2000, 6000)) is None

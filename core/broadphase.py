@@ -195,6 +195,35 @@ def body_pairs(pos, rb, free, skin):
     return res
 
 
+@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+def pairs_within(pairs, pos, rb, skin):
+    """The rows of ``pairs`` (from :func:`body_pairs` at a reach >= ``skin``) whose bounding
+    spheres are within ``skin`` [m], in their order, and the gap between the bounding spheres
+    of every row [m]. The rows are exactly ``body_pairs(pos, rb, free, skin)`` (the same test on
+    the same numbers), found without a second pass over the cells: a rebuild needs both lists,
+    the skin's for the slots and the watch's wider one with its gaps."""
+    npair = pairs.shape[0]
+    gaps = np.empty(npair)
+    keep = np.empty(npair, dtype=np.bool_)
+    m = 0
+    for q in range(npair):
+        i = pairs[q, 0]
+        j = pairs[q, 1]
+        d2 = _dist2(pos, i, pos, j)
+        lim = rb[i] + rb[j] + skin
+        keep[q] = d2 < lim * lim
+        m += keep[q]
+        gaps[q] = math.sqrt(d2) - rb[i] - rb[j]
+    out = np.empty((m, 2), dtype=np.int64)
+    k = 0
+    for q in range(npair):
+        if keep[q]:
+            out[k, 0] = pairs[q, 0]
+            out[k, 1] = pairs[q, 1]
+            k += 1
+    return out, gaps
+
+
 @numba.njit(forceinline=True, _nrt=False, error_model="numpy", no_cfunc_wrapper=True)
 def _dist2_to_facet(x, y, z, fv, f):
     """Squared distance [m^2] from (x, y, z) to facet ``f`` of ``fv`` (nf, 3, 3)."""

@@ -851,7 +851,13 @@ class Simulation:
     # -- neighbour lists --------------------------------------------------------------------
     def _rebuild(self) -> None:
         t0 = _time.perf_counter()
-        pairs = bp.body_pairs(self.b_pos, self.b_rb, self.b_free, self.skin)
+        # the watch's pairs (a wider reach) contain the slots' ones: one search for both
+        wide = gaps = None
+        if self.watch_reach > self.skin:
+            wide = bp.body_pairs(self.b_pos, self.b_rb, self.b_free, self.watch_reach)
+            pairs, gaps = bp.pairs_within(wide, self.b_pos, self.b_rb, self.skin)
+        else:
+            pairs = bp.body_pairs(self.b_pos, self.b_rb, self.b_free, self.skin)
         nf_cols = L.NF_BASE + self._hist_width()
         si, sf, gptr = bp.build_slots(
             self.b_pos, self.b_rb, self.b_free, self.b_material, self.b_peb, self.p_pos,
@@ -872,12 +878,14 @@ class Simulation:
         self.b_ref_pos = self.b_pos.copy()
         self.b_ref_q = self.b_q.copy()
         self.m_ref = self.m_state.copy()
-        self._watch()
+        self._watch(wide, gaps)
         self.ctl_i[L.C_REBUILDS] += 1
         self.timings["rebuild"] += _time.perf_counter() - t0
 
-    def _watch(self) -> None:
-        """What decides the next rebuild, from the bodies and walls as the lists were built.
+    def _watch(self, wp: np.ndarray | None, gaps: np.ndarray | None) -> None:
+        """What decides the next rebuild, from the bodies and walls as the lists were built
+        (``wp``: the body pairs within ``watch_reach`` and ``gaps`` their bounding-sphere gaps
+        [m], from :meth:`_rebuild`; None when the reach is not above the skin).
 
         The lists stay valid while no two bodies have moved by more than the gap they had to
         cover: the skin for body pairs in the lists, the bounding-sphere gap for pairs within
@@ -891,11 +899,8 @@ class Simulation:
             self.w_lim = np.zeros(0)
             self.b_wlim = np.full(self.nb, self.skin)
             return
-        wp = bp.body_pairs(self.b_pos, self.b_rb, self.b_free, reach)
-        d = np.sqrt(((self.b_pos[wp[:, 0]] - self.b_pos[wp[:, 1]]) ** 2).sum(axis=1)) \
-            - self.b_rb[wp[:, 0]] - self.b_rb[wp[:, 1]]
         self.w_pairs = np.ascontiguousarray(wp)
-        self.w_lim = np.clip(d, self.skin, reach)
+        self.w_lim = np.clip(gaps, self.skin, reach)
         gaps = bp.body_wall_gaps(self.b_pos, self.b_rb, self.pl_p, self.pl_n, self.m_state,
                                  self.me_motion, self.fv, self.g_lo, self.g_dims,
                                  self.g_ptr_off, self.g_ptr, self.g_idx_off, self.g_idx,

@@ -100,3 +100,30 @@ def test_the_watch_slack_decides_as_an_every_step_check():
     assert out[0][2] == out[1][2] > 5, (out[0][2], out[1][2])
 
     assert out[0][3] > 0  # the balls did touch the floor or each other
+
+
+def test_pairs_within_the_skin_taken_from_the_wider_search_are_the_direct_search():
+    """A rebuild finds the watch's pairs (watch_reach) once and keeps those within the skin for
+    the slots (broadphase.pairs_within): the same rows in the same order as a search at the
+    skin itself, and the watch's gaps as numpy gave them, on a random packing with touching,
+    near and far pairs and fixed bodies."""
+    from producedem.core import broadphase as bp
+
+    rng = np.random.default_rng(7)
+    n = 600
+    pos = rng.uniform(0.0, 0.5, (n, 3))
+    rb = rng.uniform(0.01, 0.04, n)
+    free = (rng.uniform(size=n) > 0.2).astype(np.int64)
+    for skin, reach in ((1e-3, 4e-3), (5e-3, 0.03), (0.0, 0.02)):
+        direct = bp.body_pairs(pos, rb, free, skin)
+        wide = bp.body_pairs(pos, rb, free, reach)
+        got, gaps = bp.pairs_within(wide, pos, rb, skin)
+        assert len(direct) > 20 and len(wide) > len(direct)
+        np.testing.assert_array_equal(got, direct)
+        # the gaps as the watch computed them before, bit for bit
+        ref = np.sqrt(((pos[wide[:, 0]] - pos[wide[:, 1]]) ** 2).sum(axis=1)) \
+            - rb[wide[:, 0]] - rb[wide[:, 1]]
+        np.testing.assert_array_equal(gaps, ref)
+        assert np.all(gaps < reach) and np.any(gaps < 0.0)
+    got, gaps = bp.pairs_within(np.zeros((0, 2), dtype=np.int64), pos, rb, 1e-3)
+    assert got.shape == (0, 2) and gaps.shape == (0,)

@@ -871,6 +871,10 @@ class Simulation:
             self.ctl_f[L.C_DISS_T] += dtn
             self.ctl_f[L.C_DISS_SLIP] += dsl
             self.ctl_i[L.C_LOST] += lost
+        else:
+            # Load the merge walk (from Numba's cache, or compile it) with the first lists, in
+            # prepare(), instead of at the first rebuild of a run: 5 ms inside the time loop.
+            bp.transfer(si[:0], sf[:0], si[:0], sf[:0])
         self.si, self.sf, self.gptr = si, sf, gptr
         self._assign_rows()
         self.act = np.zeros(len(si), dtype=np.int64)

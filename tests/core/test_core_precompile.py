@@ -143,3 +143,18 @@ def test_a_cold_run_loads_the_force_pass_the_child_compiled(tmp_path):
     assert par["started"] == [True]
     assert par["hits"] == 1 and par["misses"] == 0
     assert 0.0 < par["z"] < 0.031
+
+
+@pytest.mark.parametrize("scene", [_spheres_on_a_plane, _clumps_in_a_moving_box])
+def test_prepare_loads_the_step_kernel_with_the_types_run_calls_it_with(scene):
+    """prepare() compiles or loads ``advance`` itself (not the first run(): its time would
+    include that), with the argument types a run passes: still one overload after running."""
+    sim = scene()
+    sim.prepare()
+    adv = sim._kernel.advance
+    sig = precompile.signature(sim._kernel, "advance", sim._args())
+    assert sig in adv.overloads
+    before = len(adv.overloads)
+    sim.run(steps=20)
+    assert len(adv.overloads) == before
+    assert sig in adv.overloads

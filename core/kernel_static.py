@@ -21,6 +21,7 @@ import math
 import numba
 import numpy as np
 
+from producedem.core.atomics import fetch_add
 from producedem.core.layout import (
     BODY_A,
     BODY_B,
@@ -77,6 +78,11 @@ def _chunk(c, n):
 #: thread: the gufunc's arguments are marked no-alias, and called from serial code the force
 #: pass measured 3x slower.
 NCALL = 16
+
+
+#: Distance [int64 elements] between the body pass's chunk counters: one 64-byte cache line
+#: each, so that a thread taking its own chunks does not take the other counter's line away.
+CLAIM_STRIDE = 8
 
 
 @numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
@@ -399,10 +405,16 @@ def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, 
            b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot,
            nt=0):
     """The per-body pass, all chunks in parallel through :func:`_bodies_chunks` (see
-    :data:`NCALL`; ``nt``: threads)."""
+    :data:`NCALL`; ``nt``: threads), which hands the chunks out as threads become free: the
+    bodies are independent of each other, so which thread moves a chunk changes no bit, and
+    a thread that the machine runs slower (on this project's VMs one vCPU is at times
+    30-50 % slower than the other, docs/performance.md, session 10) no longer holds up the
+    step with half of the bodies."""
     nb = _blocks(nt)
+    # one chunk counter per block, each on a cache line of its own
+    claims = np.zeros(CLAIM_STRIDE * (nb + 1), dtype=np.int64)
     for g in numba.prange(nb):
-        _bodies_chunks(_first(g, nb), _first(g + 1, nb), gather, hc, drift, dt, h, gravity,
+        _bodies_chunks(numba.int64(g), nb, claims, gather, hc, drift, dt, h, gravity,
                        b_acc, b_invm, b_force, b_torque, b_mode,
                        b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0,
                        b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f,
@@ -410,10 +422,10 @@ def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, 
 
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
-def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque,
-                   b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0,
-                   b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f,
-                   chunk_i, b_rot):
+def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force,
+                   b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp,
+                   b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos,
+                   m_state, chunk_f, chunk_i, b_rot):
     """Per body, the end of one step and the start of the next, in one sweep over the body
     arrays (each half is optional):
 
@@ -439,237 +451,250 @@ def _bodies_chunks(c0, c1, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_f
 
     The closing and the next opening kick stay two additions each, so fusing them changes no
     bit; omega after the closing kick is only computed when no drift follows (the drift
-    computes it from the new L)."""
+    computes it from the new L).
+
+    Which chunks: block ``own`` of ``nblk`` (the even split of :func:`_first`) takes its own
+    chunks one at a time from its counter ``claims[CLAIM_STRIDE * own]``, then the chunks still
+    left in the other blocks from theirs (:func:`producedem.core.atomics.fetch_add`): every
+    chunk is moved once, by the first thread to claim it."""
     nb = b_pos.shape[0]
-    for c in range(c0, c1):
-        lo, hi = _chunk(c, nb)
-        worst = 0.0
-        second = 0.0
-        umax = 0.0
-        pmax = 0.0
-        bad = -1
-        for i in range(lo, hi):
-            iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
-            if gather:
-                fx = 0.0
-                fy = 0.0
-                fz = 0.0
-                tx = 0.0
-                ty = 0.0
-                tz = 0.0
-                for g in range(b_acc.shape[0]):
-                    fx += b_acc[g, iu, 0]
-                    fy += b_acc[g, iu, 1]
-                    fz += b_acc[g, iu, 2]
-                    tx += b_acc[g, iu, 3]
-                    ty += b_acc[g, iu, 4]
-                    tz += b_acc[g, iu, 5]
-                    for k in range(6):
-                        b_acc[g, iu, k] = 0.0  # ready for the next force pass
-                b_force[iu, 0] = fx
-                b_force[iu, 1] = fy
-                b_force[iu, 2] = fz
-                b_torque[iu, 0] = tx
-                b_torque[iu, 1] = ty
-                b_torque[iu, 2] = tz
-                if b_mode[iu] == 0:
-                    b_vel[iu, 0] += hc * (fx * b_invm[iu] + gravity[0])
-                    b_vel[iu, 1] += hc * (fy * b_invm[iu] + gravity[1])
-                    b_vel[iu, 2] += hc * (fz * b_invm[iu] + gravity[2])
-                    b_L[iu, 0] += hc * tx
-                    b_L[iu, 1] += hc * ty
-                    b_L[iu, 2] += hc * tz
-                    # (omega is finite when L is: a finite check of L stands for it)
-                    wx = b_L[iu, 0]
-                    wy = b_L[iu, 1]
-                    wz = b_L[iu, 2]
-                    if not drift:
-                        if b_inertia[iu, 0] == b_inertia[iu, 1] \
-                                and b_inertia[iu, 0] == b_inertia[iu, 2]:
-                            ii = 1.0 / b_inertia[iu, 0]
-                            wx = b_L[iu, 0] * ii
-                            wy = b_L[iu, 1] * ii
-                            wz = b_L[iu, 2] * ii
-                        else:
-                            qw = b_q[iu, 0]
-                            qx = b_q[iu, 1]
-                            qy = b_q[iu, 2]
-                            qz = b_q[iu, 3]
-                            p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[iu, 0], b_L[iu, 1],
-                                                  b_L[iu, 2])
-                            wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
-                                              p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
-                        b_omega[iu, 0] = wx
-                        b_omega[iu, 1] = wy
-                        b_omega[iu, 2] = wz
-                    if not (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
-                            and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
-                            and math.isfinite(wx + wy + wz)):
-                        bad = i
-            if not drift:
-                continue
-            mode = b_mode[iu]
-            u = 0.0
-            # the orientation before this step's drift (for the pebbles' displacement bound)
-            ow = b_q[iu, 0]
-            ox = b_q[iu, 1]
-            oy = b_q[iu, 2]
-            oz = b_q[iu, 3]
-            if mode == 0:
-                im = b_invm[iu]
-                vx = b_vel[iu, 0] + h * (b_force[iu, 0] * im + gravity[0])
-                vy = b_vel[iu, 1] + h * (b_force[iu, 1] * im + gravity[1])
-                vz = b_vel[iu, 2] + h * (b_force[iu, 2] * im + gravity[2])
-                lx = b_L[iu, 0] + h * b_torque[iu, 0]
-                ly = b_L[iu, 1] + h * b_torque[iu, 1]
-                lz = b_L[iu, 2] + h * b_torque[iu, 2]
-                b_vel[iu, 0] = vx
-                b_vel[iu, 1] = vy
-                b_vel[iu, 2] = vz
-                b_L[iu, 0] = lx
-                b_L[iu, 1] = ly
-                b_L[iu, 2] = lz
-                b_pos[iu, 0] += dt * vx
-                b_pos[iu, 1] += dt * vy
-                b_pos[iu, 2] += dt * vz
-                u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
-                if b_inertia[iu, 0] == b_inertia[iu, 1] and b_inertia[iu, 0] == b_inertia[iu, 2]:
-                    # Isotropic body (every sphere): omega = L / I in the world frame, and the
-                    # free rotation is one turn about it, applied on the world side of q.
-                    ii = 1.0 / b_inertia[iu, 0]
-                    wx = lx * ii
-                    wy = ly * ii
-                    wz = lz * ii
-                    cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
-                    k = 0.5 * dt * sc
-                    qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[iu, 0], b_q[iu, 1],
-                                          b_q[iu, 2], b_q[iu, 3])
-                    wpx = (lx + h * b_torque[iu, 0]) * ii
-                    wpy = (ly + h * b_torque[iu, 1]) * ii
-                    wpz = (lz + h * b_torque[iu, 2]) * ii
+    for turn in range(nblk):
+        blk = (own + turn) % nblk  # its own block first, then what is left of the others
+        c0 = numba.int64(_first(blk, nblk))
+        c1 = numba.int64(_first(blk + 1, nblk))
+        while True:
+            c = c0 + fetch_add(claims, CLAIM_STRIDE * blk, 1)
+            if c >= c1:
+                break
+            lo, hi = _chunk(c, nb)
+            worst = 0.0
+            second = 0.0
+            umax = 0.0
+            pmax = 0.0
+            bad = -1
+            for i in range(lo, hi):
+                iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
+                if gather:
+                    fx = 0.0
+                    fy = 0.0
+                    fz = 0.0
+                    tx = 0.0
+                    ty = 0.0
+                    tz = 0.0
+                    for g in range(b_acc.shape[0]):
+                        fx += b_acc[g, iu, 0]
+                        fy += b_acc[g, iu, 1]
+                        fz += b_acc[g, iu, 2]
+                        tx += b_acc[g, iu, 3]
+                        ty += b_acc[g, iu, 4]
+                        tz += b_acc[g, iu, 5]
+                        for k in range(6):
+                            b_acc[g, iu, k] = 0.0  # ready for the next force pass
+                    b_force[iu, 0] = fx
+                    b_force[iu, 1] = fy
+                    b_force[iu, 2] = fz
+                    b_torque[iu, 0] = tx
+                    b_torque[iu, 1] = ty
+                    b_torque[iu, 2] = tz
+                    if b_mode[iu] == 0:
+                        b_vel[iu, 0] += hc * (fx * b_invm[iu] + gravity[0])
+                        b_vel[iu, 1] += hc * (fy * b_invm[iu] + gravity[1])
+                        b_vel[iu, 2] += hc * (fz * b_invm[iu] + gravity[2])
+                        b_L[iu, 0] += hc * tx
+                        b_L[iu, 1] += hc * ty
+                        b_L[iu, 2] += hc * tz
+                        # (omega is finite when L is: a finite check of L stands for it)
+                        wx = b_L[iu, 0]
+                        wy = b_L[iu, 1]
+                        wz = b_L[iu, 2]
+                        if not drift:
+                            if b_inertia[iu, 0] == b_inertia[iu, 1] \
+                                    and b_inertia[iu, 0] == b_inertia[iu, 2]:
+                                ii = 1.0 / b_inertia[iu, 0]
+                                wx = b_L[iu, 0] * ii
+                                wy = b_L[iu, 1] * ii
+                                wz = b_L[iu, 2] * ii
+                            else:
+                                qw = b_q[iu, 0]
+                                qx = b_q[iu, 1]
+                                qy = b_q[iu, 2]
+                                qz = b_q[iu, 3]
+                                p0, p1, p2 = qrot_inv(qw, qx, qy, qz, b_L[iu, 0], b_L[iu, 1],
+                                                      b_L[iu, 2])
+                                wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
+                                                  p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
+                            b_omega[iu, 0] = wx
+                            b_omega[iu, 1] = wy
+                            b_omega[iu, 2] = wz
+                        if not (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
+                                and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
+                                and math.isfinite(wx + wy + wz)):
+                            bad = i
+                if not drift:
+                    continue
+                mode = b_mode[iu]
+                u = 0.0
+                # the orientation before this step's drift (for the pebbles' displacement bound)
+                ow = b_q[iu, 0]
+                ox = b_q[iu, 1]
+                oy = b_q[iu, 2]
+                oz = b_q[iu, 3]
+                if mode == 0:
+                    im = b_invm[iu]
+                    vx = b_vel[iu, 0] + h * (b_force[iu, 0] * im + gravity[0])
+                    vy = b_vel[iu, 1] + h * (b_force[iu, 1] * im + gravity[1])
+                    vz = b_vel[iu, 2] + h * (b_force[iu, 2] * im + gravity[2])
+                    lx = b_L[iu, 0] + h * b_torque[iu, 0]
+                    ly = b_L[iu, 1] + h * b_torque[iu, 1]
+                    lz = b_L[iu, 2] + h * b_torque[iu, 2]
+                    b_vel[iu, 0] = vx
+                    b_vel[iu, 1] = vy
+                    b_vel[iu, 2] = vz
+                    b_L[iu, 0] = lx
+                    b_L[iu, 1] = ly
+                    b_L[iu, 2] = lz
+                    b_pos[iu, 0] += dt * vx
+                    b_pos[iu, 1] += dt * vy
+                    b_pos[iu, 2] += dt * vz
+                    u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
+                    if b_inertia[iu, 0] == b_inertia[iu, 1] \
+                            and b_inertia[iu, 0] == b_inertia[iu, 2]:
+                        # Isotropic body (every sphere): omega = L / I in the world frame, and the
+                        # free rotation is one turn about it, applied on the world side of q.
+                        ii = 1.0 / b_inertia[iu, 0]
+                        wx = lx * ii
+                        wy = ly * ii
+                        wz = lz * ii
+                        cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
+                        k = 0.5 * dt * sc
+                        qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[iu, 0], b_q[iu, 1],
+                                              b_q[iu, 2], b_q[iu, 3])
+                        wpx = (lx + h * b_torque[iu, 0]) * ii
+                        wpy = (ly + h * b_torque[iu, 1]) * ii
+                        wpz = (lz + h * b_torque[iu, 2]) * ii
+                    else:
+                        # Euler's equations by the symplectic splitting, in the principal frame
+                        qw = b_q[iu, 0]
+                        qx = b_q[iu, 1]
+                        qy = b_q[iu, 2]
+                        qz = b_q[iu, 3]
+                        p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx, ly, lz)
+                        qw, qx, qy, qz, p0, p1, p2 = free_rotation(
+                            qw, qx, qy, qz, p0, p1, p2, b_inertia[iu, 0], b_inertia[iu, 1],
+                            b_inertia[iu, 2], dt)
+                        wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
+                                          p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
+                        p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx + h * b_torque[iu, 0],
+                                              ly + h * b_torque[iu, 1], lz + h * b_torque[iu, 2])
+                        wpx, wpy, wpz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
+                                             p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
+                    b_q[iu, 0] = qw
+                    b_q[iu, 1] = qx
+                    b_q[iu, 2] = qy
+                    b_q[iu, 3] = qz
+                    b_omega[iu, 0] = wx
+                    b_omega[iu, 1] = wy
+                    b_omega[iu, 2] = wz
+                    b_vp[iu, 0] = vx + h * (b_force[iu, 0] * im + gravity[0])
+                    b_vp[iu, 1] = vy + h * (b_force[iu, 1] * im + gravity[1])
+                    b_vp[iu, 2] = vz + h * (b_force[iu, 2] * im + gravity[2])
+                    b_wp[iu, 0] = wpx
+                    b_wp[iu, 1] = wpy
+                    b_wp[iu, 2] = wpz
+                elif b_motion is None:
+                    # no kinematic body in the scene (their branch is then not compiled): fixed
+                    b_rot[iu] = 0.0
+                    continue
+                elif mode == 2:
+                    ms = m_state[b_motion[iu]]
+                    x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[iu, 0] - ms[7],
+                                   b_pos0[iu, 1] - ms[8], b_pos0[iu, 2] - ms[9])
+                    bx = x + ms[7] + ms[0]
+                    by = y + ms[8] + ms[1]
+                    bz = z + ms[9] + ms[2]
+                    u = math.sqrt((bx - b_pos[iu, 0]) ** 2 + (by - b_pos[iu, 1]) ** 2
+                                  + (bz - b_pos[iu, 2]) ** 2)
+                    b_pos[iu, 0] = bx
+                    b_pos[iu, 1] = by
+                    b_pos[iu, 2] = bz
+                    qw, qx, qy, qz = qmul(ms[3], ms[4], ms[5], ms[6], b_q0[iu, 0], b_q0[iu, 1],
+                                          b_q0[iu, 2], b_q0[iu, 3])
+                    b_q[iu, 0] = qw
+                    b_q[iu, 1] = qx
+                    b_q[iu, 2] = qy
+                    b_q[iu, 3] = qz
+                    b_vel[iu, 0] = ms[10] + ms[14] * z - ms[15] * y
+                    b_vel[iu, 1] = ms[11] + ms[15] * x - ms[13] * z
+                    b_vel[iu, 2] = ms[12] + ms[13] * y - ms[14] * x
+                    for k in range(3):
+                        b_omega[iu, k] = ms[13 + k]
+                        b_wp[iu, k] = ms[13 + k]
+                        b_vp[iu, k] = b_vel[iu, k]
                 else:
-                    # Euler's equations by the symplectic splitting, in the principal frame
-                    qw = b_q[iu, 0]
-                    qx = b_q[iu, 1]
-                    qy = b_q[iu, 2]
-                    qz = b_q[iu, 3]
-                    p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx, ly, lz)
-                    qw, qx, qy, qz, p0, p1, p2 = free_rotation(
-                        qw, qx, qy, qz, p0, p1, p2, b_inertia[iu, 0], b_inertia[iu, 1],
-                        b_inertia[iu, 2], dt)
-                    wx, wy, wz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
-                                      p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
-                    p0, p1, p2 = qrot_inv(qw, qx, qy, qz, lx + h * b_torque[iu, 0],
-                                          ly + h * b_torque[iu, 1], lz + h * b_torque[iu, 2])
-                    wpx, wpy, wpz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
-                                         p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
-                b_q[iu, 0] = qw
-                b_q[iu, 1] = qx
-                b_q[iu, 2] = qy
-                b_q[iu, 3] = qz
-                b_omega[iu, 0] = wx
-                b_omega[iu, 1] = wy
-                b_omega[iu, 2] = wz
-                b_vp[iu, 0] = vx + h * (b_force[iu, 0] * im + gravity[0])
-                b_vp[iu, 1] = vy + h * (b_force[iu, 1] * im + gravity[1])
-                b_vp[iu, 2] = vz + h * (b_force[iu, 2] * im + gravity[2])
-                b_wp[iu, 0] = wpx
-                b_wp[iu, 1] = wpy
-                b_wp[iu, 2] = wpz
-            elif b_motion is None:
-                # no kinematic body in the scene (their branch is then not compiled): fixed
-                b_rot[iu] = 0.0
-                continue
-            elif mode == 2:
-                ms = m_state[b_motion[iu]]
-                x, y, z = qrot(ms[3], ms[4], ms[5], ms[6], b_pos0[iu, 0] - ms[7],
-                               b_pos0[iu, 1] - ms[8], b_pos0[iu, 2] - ms[9])
-                bx = x + ms[7] + ms[0]
-                by = y + ms[8] + ms[1]
-                bz = z + ms[9] + ms[2]
-                u = math.sqrt((bx - b_pos[iu, 0]) ** 2 + (by - b_pos[iu, 1]) ** 2
-                              + (bz - b_pos[iu, 2]) ** 2)
-                b_pos[iu, 0] = bx
-                b_pos[iu, 1] = by
-                b_pos[iu, 2] = bz
-                qw, qx, qy, qz = qmul(ms[3], ms[4], ms[5], ms[6], b_q0[iu, 0], b_q0[iu, 1],
-                                      b_q0[iu, 2], b_q0[iu, 3])
-                b_q[iu, 0] = qw
-                b_q[iu, 1] = qx
-                b_q[iu, 2] = qy
-                b_q[iu, 3] = qz
-                b_vel[iu, 0] = ms[10] + ms[14] * z - ms[15] * y
-                b_vel[iu, 1] = ms[11] + ms[15] * x - ms[13] * z
-                b_vel[iu, 2] = ms[12] + ms[13] * y - ms[14] * x
-                for k in range(3):
-                    b_omega[iu, k] = ms[13 + k]
-                    b_wp[iu, k] = ms[13 + k]
-                    b_vp[iu, k] = b_vel[iu, k]
-            else:
-                b_rot[iu] = 0.0
-                continue
-            qw = b_q[iu, 0]
-            qx = b_q[iu, 1]
-            qy = b_q[iu, 2]
-            qz = b_q[iu, 3]
-            if b_offmax[iu] == 0.0:
-                # every pebble at the centre (a sphere): no rotation to apply
-                for p in range(b_peb[iu], b_peb[i + 1]):
-                    p_pos[p, 0] = b_pos[iu, 0]
-                    p_pos[p, 1] = b_pos[iu, 1]
-                    p_pos[p, 2] = b_pos[iu, 2]
-            else:
-                # the rotation matrix once per body: 9 products a pebble instead of a
-                # quaternion rotation's 15 (hundreds of pebbles per clump)
-                r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
-                r01 = 2.0 * (qx * qy - qw * qz)
-                r02 = 2.0 * (qx * qz + qw * qy)
-                r10 = 2.0 * (qx * qy + qw * qz)
-                r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
-                r12 = 2.0 * (qy * qz - qw * qx)
-                r20 = 2.0 * (qx * qz - qw * qy)
-                r21 = 2.0 * (qy * qz + qw * qx)
-                r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
-                bx = b_pos[iu, 0]
-                by = b_pos[iu, 1]
-                bz = b_pos[iu, 2]
-                for p in range(b_peb[iu], b_peb[i + 1]):
-                    ox = p_off[p, 0]
-                    oy = p_off[p, 1]
-                    oz = p_off[p, 2]
-                    p_pos[p, 0] = bx + (r00 * ox + r01 * oy + r02 * oz)
-                    p_pos[p, 1] = by + (r10 * ox + r11 * oy + r12 * oz)
-                    p_pos[p, 2] = bz + (r20 * ox + r21 * oy + r22 * oz)
-            dx = b_pos[iu, 0] - b_ref_pos[iu, 0]
-            dy = b_pos[iu, 1] - b_ref_pos[iu, 1]
-            dz = b_pos[iu, 2] - b_ref_pos[iu, 2]
-            disp = math.sqrt(dx * dx + dy * dy + dz * dz)
-            rot = 0.0
-            moved = u  # the translation in this step
-            if b_offmax[iu] > 0.0:
-                # (x 2 inside _turned or outside: exact either way)
-                rot = b_offmax[iu] * _turned(b_ref_q[iu, 0], b_ref_q[iu, 1], b_ref_q[iu, 2],
-                                             b_ref_q[iu, 3], qw, qx, qy, qz)
-                moved += b_offmax[iu] * _turned(ow, ox, oy, oz, qw, qx, qy, qz)
-            if moved > pmax:
-                pmax = moved
-            u += abs(rot - b_rot[iu])
-            if u > umax:
-                umax = u
-            b_rot[iu] = rot
-            disp += rot
-            if disp > worst:
-                second = worst
-                worst = disp
-            elif disp > second:
-                second = disp
-        if gather:
-            chunk_i[c, 3] = bad
-        if drift:
-            chunk_f[c, 1] = worst
-            chunk_f[c, 2] = second
-            chunk_f[c, 3] = umax
-            chunk_f[c, 4] = pmax
+                    b_rot[iu] = 0.0
+                    continue
+                qw = b_q[iu, 0]
+                qx = b_q[iu, 1]
+                qy = b_q[iu, 2]
+                qz = b_q[iu, 3]
+                if b_offmax[iu] == 0.0:
+                    # every pebble at the centre (a sphere): no rotation to apply
+                    for p in range(b_peb[iu], b_peb[i + 1]):
+                        p_pos[p, 0] = b_pos[iu, 0]
+                        p_pos[p, 1] = b_pos[iu, 1]
+                        p_pos[p, 2] = b_pos[iu, 2]
+                else:
+                    # the rotation matrix once per body: 9 products a pebble instead of a
+                    # quaternion rotation's 15 (hundreds of pebbles per clump)
+                    r00 = 1.0 - 2.0 * (qy * qy + qz * qz)
+                    r01 = 2.0 * (qx * qy - qw * qz)
+                    r02 = 2.0 * (qx * qz + qw * qy)
+                    r10 = 2.0 * (qx * qy + qw * qz)
+                    r11 = 1.0 - 2.0 * (qx * qx + qz * qz)
+                    r12 = 2.0 * (qy * qz - qw * qx)
+                    r20 = 2.0 * (qx * qz - qw * qy)
+                    r21 = 2.0 * (qy * qz + qw * qx)
+                    r22 = 1.0 - 2.0 * (qx * qx + qy * qy)
+                    bx = b_pos[iu, 0]
+                    by = b_pos[iu, 1]
+                    bz = b_pos[iu, 2]
+                    for p in range(b_peb[iu], b_peb[i + 1]):
+                        ox = p_off[p, 0]
+                        oy = p_off[p, 1]
+                        oz = p_off[p, 2]
+                        p_pos[p, 0] = bx + (r00 * ox + r01 * oy + r02 * oz)
+                        p_pos[p, 1] = by + (r10 * ox + r11 * oy + r12 * oz)
+                        p_pos[p, 2] = bz + (r20 * ox + r21 * oy + r22 * oz)
+                dx = b_pos[iu, 0] - b_ref_pos[iu, 0]
+                dy = b_pos[iu, 1] - b_ref_pos[iu, 1]
+                dz = b_pos[iu, 2] - b_ref_pos[iu, 2]
+                disp = math.sqrt(dx * dx + dy * dy + dz * dz)
+                rot = 0.0
+                moved = u  # the translation in this step
+                if b_offmax[iu] > 0.0:
+                    # (x 2 inside _turned or outside: exact either way)
+                    rot = b_offmax[iu] * _turned(b_ref_q[iu, 0], b_ref_q[iu, 1], b_ref_q[iu, 2],
+                                                 b_ref_q[iu, 3], qw, qx, qy, qz)
+                    moved += b_offmax[iu] * _turned(ow, ox, oy, oz, qw, qx, qy, qz)
+                if moved > pmax:
+                    pmax = moved
+                u += abs(rot - b_rot[iu])
+                if u > umax:
+                    umax = u
+                b_rot[iu] = rot
+                disp += rot
+                if disp > worst:
+                    second = worst
+                    worst = disp
+                elif disp > second:
+                    second = disp
+            if gather:
+                chunk_i[c, 3] = bad
+            if drift:
+                chunk_f[c, 1] = worst
+                chunk_f[c, 2] = second
+                chunk_f[c, 3] = umax
+                chunk_f[c, 4] = pmax
 
 
 @numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)

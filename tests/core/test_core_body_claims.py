@@ -1,0 +1,102 @@
+"""The body pass hands its chunks to whichever thread is free (kernel_static.bodies with
+core/atomics.fetch_add): every chunk must be moved exactly once, whatever the number of blocks
+and threads, so the pass gives the same bits on one block as on several. A chunk moved twice
+would kick its bodies twice; one skipped would leave them behind."""
+
+import numba
+import numpy as np
+import pytest
+
+from producedem.core.atomics import fetch_add
+from producedem.core.simulation import Simulation
+
+R = 0.03
+KK = {"E_star": 2.87e6, "c_n": 3.51e-3}
+MT = {"G_star": 565e3, "friction": 0.34}
+
+
+def _settling(n=150):
+    """Spheres (and a spinning clump among them) dropped into a box: forces, torques and
+    rotation on every body after a few hundred steps."""
+    sim = Simulation(dt=2e-5, threads=2)
+    for k in range(3):
+        e = np.zeros(3)
+        e[k] = 1.0
+        sim.add_plane(-0.25 * e, e)
+        sim.add_plane(0.25 * e + np.array([0, 0, 0.5]) * e[2], -e)
+    rng = np.random.default_rng(3)
+    for i in range(n):
+        p = np.array([-0.2 + 0.065 * (i % 6), -0.2 + 0.065 * ((i // 6) % 6),
+                      -0.2 + 0.065 * (i // 36)]) + rng.uniform(-1e-3, 1e-3, 3)
+        sim.add_sphere(p, R, 778.0, material="ball", velocity=rng.uniform(-0.2, 0.2, 3))
+    peb = np.array([[-0.01, 0.0, 0.0, 0.015], [0.01, 0.0, 0.0, 0.015]])
+    sim.add_clump((0.15, 0.15, 0.2), peb, 0.1, (1.0e-5, 1.2e-5, 1.4e-5), 0.02,
+                  material="ball", angular_velocity=(3.0, -2.0, 1.0))
+    sim.set_pair("ball", "wall", "kuwabara_kono", KK, "mindlin", MT)
+    sim.set_pair("ball", "ball", "kuwabara_kono", KK, "mindlin", MT)
+    return sim
+
+
+def _body_pass(sim, blocks, acc):
+    """One body pass (closing kick of a step, opening kick and drift of the next) on copies of
+    the state, with the force sums ``acc`` split over ``blocks`` blocks; returns the copies."""
+    s = sim
+    motion, pos0, q0 = s._kinematic_args()
+    arrays = {name: getattr(s, name).copy() for name in
+              ("b_force", "b_torque", "b_pos", "b_vel", "b_q", "b_L", "b_omega", "b_vp", "b_wp",
+               "p_pos", "chunk_f", "chunk_i", "b_rot")}
+    b_acc = acc.copy()
+    a = arrays
+    s._kernel.bodies(True, 0.5 * s.dt, True, s.dt, 0.5 * s.dt, s.gravity, b_acc, s.b_invm,
+                     a["b_force"], a["b_torque"], s.b_mode, motion, a["b_pos"], a["b_vel"],
+                     a["b_q"], a["b_L"], a["b_omega"], a["b_vp"], a["b_wp"], s.b_inertia, pos0,
+                     q0, s.b_peb, s.b_ref_pos, s.b_ref_q, s.b_offmax, s.p_off, a["p_pos"],
+                     s.m_state, a["chunk_f"], a["chunk_i"], a["b_rot"], blocks)
+    arrays["b_acc"] = b_acc
+    return arrays
+
+
+def test_every_chunk_is_moved_once_on_any_number_of_blocks():
+    sim = _settling()
+    sim.run(steps=300)
+    # force sums as the force pass leaves them: spread over two blocks' rows
+    rng = np.random.default_rng(0)
+    acc = np.zeros((2, sim.nb, 6))
+    acc[0] = rng.normal(0.0, 1.0, (sim.nb, 6))
+    acc[1] = rng.normal(0.0, 1.0, (sim.nb, 6))
+    ref = _body_pass(sim, 1, acc)
+    assert np.all(ref["b_acc"] == 0.0)  # gathered and zeroed
+    assert not np.array_equal(ref["b_pos"], sim.b_pos)  # the pass did move the bodies
+    for blocks in (2, 3, 4, 16):
+        got = _body_pass(sim, blocks, acc)
+        for name, v in ref.items():
+            np.testing.assert_array_equal(got[name], v, err_msg=f"{name}, {blocks} blocks")
+
+
+def test_fetch_add_hands_out_every_number_once_across_threads():
+    @numba.njit(parallel=True)
+    def claim_all(counter, owner, nb):
+        for g in numba.prange(nb):
+            while True:
+                c = fetch_add(counter, 0, 1)
+                if c >= owner.shape[0]:
+                    break
+                owner[c] += g + 1
+
+    owner = np.zeros(20000, dtype=np.int64)
+    counter = np.zeros(8, dtype=np.int64)
+    claim_all(counter, owner, 4)
+    assert np.all(owner > 0)  # every number taken
+    # each taken once: a number taken by two blocks would hold the sum of two owners
+    assert set(np.unique(owner)) <= {1, 2, 3, 4}
+    assert counter[0] == owner.shape[0] + 4  # one failed claim per block at the end
+
+
+def test_fetch_add_returns_the_old_value():
+    @numba.njit
+    def twice(a):
+        return fetch_add(a, 2, 5), fetch_add(a, 2, -1), a[2]
+
+    assert twice(np.zeros(4, dtype=np.int64)) == (0, 5, 4)
+    with pytest.raises(numba.TypingError):
+        numba.njit(lambda a: fetch_add(a, 0, 1))(np.zeros(4))  # float64: refused

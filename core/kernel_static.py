@@ -80,6 +80,23 @@ def _chunk(c, n):
 NCALL = 16
 
 
+#: The force pass sums forces [N] and torques [N m] per body in fixed point, in units of
+#: 1 / ACC_SCALE (2.3e-10 N, 2.3e-10 N m): integer sums are exact, so they do not depend on the
+#: order of the contacts or on which thread computed which (the passes hand chunks to whichever
+#: thread is free), and Newton's third law holds exactly. A contact force at or above
+#: FORCE_LIMIT [N] in any component stops the run as a non-finite one does: 2^31 N is what a
+#: body's sum can hold, and a produce contact of 1e6 N is a runaway, not a load.
+ACC_SCALE = 2.0 ** 32
+ACC_UNIT = 1.0 / ACC_SCALE
+FORCE_LIMIT = 1.0e6
+
+
+@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+def _fixed(x):
+    """``x`` [N or N m] in units of ``ACC_UNIT``, rounded to the nearest (int64)."""
+    return numba.int64(math.floor(x * ACC_SCALE + 0.5))
+
+
 #: Distance [int64 elements] between the body pass's chunk counters: one 64-byte cache line
 #: each, so that a thread taking its own chunks does not take the other counter's line away.
 CLAIM_STRIDE = 8
@@ -431,11 +448,11 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
 
     ``gather``: the sum of its contact forces and torques, then the closing half kick ``hc`` of
     free bodies (v += hc (F/m + g), L += hc torque) and a finiteness check (chunk_i[c, 3]: a
-    non-finite body or -1). Each block of the force pass (one per thread) has summed the force
-    and torque its slots exert on every body in its own row ``b_acc[g, i] = (F, torque)``, in
-    slot order, so there are no races; this adds the blocks' rows in block order (a fixed order
-    for a given partition into blocks) and zeroes them for the next force pass. Six numbers per
-    body and block are read, and no slot rows at all.
+    non-finite body or -1). Each thread of the force pass has summed the force and torque of
+    the slots it computed on every body in its own row ``b_acc[g, i] = (F, torque)`` (int64, in
+    units of ``ACC_UNIT``: :data:`ACC_SCALE`), so there are no races; this adds the rows, which
+    in integers gives the same sum whichever thread computed which slot, and zeroes them for
+    the next force pass. Six numbers per body and thread are read, and no slot rows at all.
 
     ``drift``: the opening half kick (h) with those forces and the drift (dt) of free bodies
     (velocity, rotation splitting), kinematic bodies to their prescribed pose; place pebbles;
@@ -475,21 +492,27 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
             for i in range(lo, hi):
                 iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
                 if gather:
-                    fx = 0.0
-                    fy = 0.0
-                    fz = 0.0
-                    tx = 0.0
-                    ty = 0.0
-                    tz = 0.0
+                    ix = numba.int64(0)
+                    iy = numba.int64(0)
+                    iz = numba.int64(0)
+                    jx = numba.int64(0)
+                    jy = numba.int64(0)
+                    jz = numba.int64(0)
                     for g in range(b_acc.shape[0]):
-                        fx += b_acc[g, iu, 0]
-                        fy += b_acc[g, iu, 1]
-                        fz += b_acc[g, iu, 2]
-                        tx += b_acc[g, iu, 3]
-                        ty += b_acc[g, iu, 4]
-                        tz += b_acc[g, iu, 5]
+                        ix += b_acc[g, iu, 0]
+                        iy += b_acc[g, iu, 1]
+                        iz += b_acc[g, iu, 2]
+                        jx += b_acc[g, iu, 3]
+                        jy += b_acc[g, iu, 4]
+                        jz += b_acc[g, iu, 5]
                         for k in range(6):
-                            b_acc[g, iu, k] = 0.0  # ready for the next force pass
+                            b_acc[g, iu, k] = 0  # ready for the next force pass
+                    fx = ix * ACC_UNIT
+                    fy = iy * ACC_UNIT
+                    fz = iz * ACC_UNIT
+                    tx = jx * ACC_UNIT
+                    ty = jy * ACC_UNIT
+                    tz = jz * ACC_UNIT
                     b_force[iu, 0] = fx
                     b_force[iu, 1] = fy
                     b_force[iu, 2] = fz

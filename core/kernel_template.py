@@ -22,9 +22,10 @@ from producedem.core.motion import motion_state
 from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
-from producedem.core.kernel_static import (_balanced, _blocks, _check_bodies, _chunk, _end_contact,
-    _facet_rejected, _first, _slot_geometry, _start_contact, bodies, contacts_geometry,
-    update_walls, wall_displacement, watch_margin)
+from producedem.core.atomics import fetch_add
+from producedem.core.kernel_static import (CLAIM_STRIDE, FORCE_LIMIT, _balanced, _blocks,
+    _check_bodies, _chunk, _end_contact, _fixed, _facet_rejected, _first, _slot_geometry,
+    _start_contact, bodies, contacts_geometry, update_walls, wall_displacement, watch_margin)
 
 
 # A suppressed contact may be this much deeper than the acting contact covering it before the
@@ -285,25 +286,219 @@ def _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, h
 
 
 @numba.njit(cache=True, parallel=True, error_model='numpy', no_cfunc_wrapper=True)
-def contacts_forces(grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
+def contacts_forces(claims, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos,
+                    b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
                     chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap,
                     reach, nt=0):
-    """All chunks in parallel through :func:`_contacts_forces_chunks` (``nt`` threads, see
-    ``kernel_static.NCALL``)."""
+    """All chunks in parallel through :func:`_contacts_forces_claimed` (``nt`` threads, see
+    ``kernel_static.NCALL``): each thread starts on its block of the balanced split and then
+    helps with what is left of the others', as the body pass does."""
     # (at most one block per force accumulator: b_acc is sized for the threads that run)
     nb = min(_blocks(nt), b_acc.shape[0])
-    n = si.shape[0]
     for g in numba.prange(nb):
-        _contacts_forces_chunks(_balanced(g, nb, n, chunk_i), _balanced(g + 1, nb, n, chunk_i),
-                                numba.int64(g), grouped, damage, energy,
+        _contacts_forces_claimed(numba.int64(g), nb, claims, grouped, damage, energy,
                                 si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel, b_omega, b_vp,
                                 b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                                 pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt,
                                 dmg_par, dmg_thr, l_f, chunk_f, chunk_i, live, b_acc, s_pa,
                                 s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
+
+
+@numba.njit(forceinline=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+def _forces_chunk(c, gu, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
+                  b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
+                  pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par,
+                  dmg_thr, l_f, chunk_f, chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane,
+                  f_motion, gptr, s_gap, reach):
+    """Contact start and end (without groups), forces, energies and the ledger of every live
+    slot of chunk ``c``; the forces and torques on the bodies go to the block's row ``gu`` of
+    ``b_acc`` (fixed point, :func:`_fixed`). Without groups (single spheres and planes; ``gptr``
+    is None then, and the geometry code is compiled only for such kernels) each slot's geometry
+    is computed here first, as ``contacts_geometry`` would, so its rows are read once a step."""
+    n = si.shape[0]
+    lo, hi = _chunk(c, n)
+    bad = -1
+    need = 0
+    nlive = 0
+    worst = 0.0
+    ws = -1
+    for s in range(lo, hi):
+        su = numba.uint64(s)  # (an unsigned index: no negative-index wraparound to compute)
+        if gptr is None:
+            worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv,
+                                       f_edges, f_verts, me_motion, m_state, live, s_kind,
+                                       s_pa, s_pb, f_plane, f_motion, s_gap, reach, worst,
+                                       ws)
+        if live[su] == 0:
+            continue  # was and is separated: its force columns are already zero
+        if not grouped:
+            # single spheres and planes: no groups pass, so contacts start and end here
+            if si[su, VALID] == 1 and si[su, PREV] == 0:
+                _start_contact(s, si, sf, t, step)
+                si[su, LAW] = 1
+            elif si[su, VALID] == 0 and si[su, PREV] == 1:
+                _end_contact(s, si)
+        live[su] = si[su, VALID]  # what PREV becomes: live at the next step
+        nlive += live[su]
+        if si[su, VALID] == 0 and si[su, PREV] == 0:
+            continue
+        if si[su, VALID] == 0 or si[su, LAW] == 0:
+            sf[su, FX] = 0.0
+            sf[su, FY] = 0.0
+            sf[su, FZ] = 0.0
+            sf[su, FN] = 0.0
+            sf[su, TX] = 0.0
+            sf[su, TY] = 0.0
+            sf[su, TZ] = 0.0
+            sf[su, E_T] = 0.0
+            sf[su, E_EL] = 0.0
+            sf[su, P_N] = 0.0
+            si[su, PREV] = si[su, VALID]
+            continue
+        si[su, PREV] = 1
+        ba = si[su, BODY_A]
+        bb = si[su, BODY_B]
+        bau = numba.uint64(ba)
+        bbu = numba.uint64(bb)  # (used only when bb >= 0)
+        nx = sf[su, NX]
+        ny = sf[su, NY]
+        nz = sf[su, NZ]
+        cpx = sf[su, CPX]
+        cpy = sf[su, CPY]
+        cpz = sf[su, CPZ]
+        delta = sf[su, DELTA]
+        # Lever arms to the pebbles' surface points along the normal (LAMMPS/LIGGGHTS
+        # convention): the tangential force acts at distance r from each pebble centre.
+        # (vx, vy, vz): relative velocity at mid-step, whose dt-multiple is the exact
+        # tangential displacement increment; (ux, uy, uz): predicted at the end of the step,
+        # for the normal damping.
+        pa = numba.uint64(si[su, A])
+        ra = p_rad[pa]
+        sxa = p_pos[pa, 0] - ra * nx
+        sya = p_pos[pa, 1] - ra * ny
+        sza = p_pos[pa, 2] - ra * nz
+        rx = sxa - b_pos[bau, 0]
+        ry = sya - b_pos[bau, 1]
+        rz = sza - b_pos[bau, 2]
+        rax = rx
+        ray = ry
+        raz = rz
+        vx = b_vel[bau, 0] + b_omega[bau, 1] * rz - b_omega[bau, 2] * ry
+        vy = b_vel[bau, 1] + b_omega[bau, 2] * rx - b_omega[bau, 0] * rz
+        vz = b_vel[bau, 2] + b_omega[bau, 0] * ry - b_omega[bau, 1] * rx
+        ux = b_vp[bau, 0] + b_wp[bau, 1] * rz - b_wp[bau, 2] * ry
+        uy = b_vp[bau, 1] + b_wp[bau, 2] * rx - b_wp[bau, 0] * rz
+        uz = b_vp[bau, 2] + b_wp[bau, 0] * ry - b_wp[bau, 1] * rx
+        if bb >= 0:
+            pb = numba.uint64(si[su, B])
+            rb = p_rad[pb]
+            rx = p_pos[pb, 0] + rb * nx - b_pos[bbu, 0]
+            ry = p_pos[pb, 1] + rb * ny - b_pos[bbu, 1]
+            rz = p_pos[pb, 2] + rb * nz - b_pos[bbu, 2]
+            vx -= b_vel[bbu, 0] + b_omega[bbu, 1] * rz - b_omega[bbu, 2] * ry
+            vy -= b_vel[bbu, 1] + b_omega[bbu, 2] * rx - b_omega[bbu, 0] * rz
+            vz -= b_vel[bbu, 2] + b_omega[bbu, 0] * ry - b_omega[bbu, 1] * rx
+            ux -= b_vp[bbu, 0] + b_wp[bbu, 1] * rz - b_wp[bbu, 2] * ry
+            uy -= b_vp[bbu, 1] + b_wp[bbu, 2] * rx - b_wp[bbu, 0] * rz
+            uz -= b_vp[bbu, 2] + b_wp[bbu, 0] * ry - b_wp[bbu, 1] * rx
+            reff = b_req[bau] * b_req[bbu] / (b_req[bau] + b_req[bbu])
+            meff = 1.0 / (b_invm[bau] + b_invm[bbu])
+        else:
+            if si[su, KIND] == PLANE:
+                mot = pl_motion[si[su, WALL]]
+            else:
+                mot = me_motion[si[su, WALL]]
+            rx = sxa - m_state[mot, 7] - m_state[mot, 0]
+            ry = sya - m_state[mot, 8] - m_state[mot, 1]
+            rz = sza - m_state[mot, 9] - m_state[mot, 2]
+            wvx = m_state[mot, 10] + m_state[mot, 14] * rz - m_state[mot, 15] * ry
+            wvy = m_state[mot, 11] + m_state[mot, 15] * rx - m_state[mot, 13] * rz
+            wvz = m_state[mot, 12] + m_state[mot, 13] * ry - m_state[mot, 14] * rx
+            vx -= wvx
+            vy -= wvy
+            vz -= wvz
+            ux -= wvx
+            uy -= wvy
+            uz -= wvz
+            reff = b_req[bau]
+            meff = 1.0 / b_invm[bau]
+        vn = vx * nx + vy * ny + vz * nz
+        ddot = -(ux * nx + uy * ny + uz * nz)
+        if si[su, NEW] == 1:
+            sf[su, V_IMPACT] = ddot
+            si[su, NEW] = 0
+        pr = numba.uint64(si[su, PAIR])
+        ln = pair_nlaw[pr]
+        lt = pair_tlaw[pr]
+        pnr = pn[pr]
+        ptr_ = pt[pr]
+        hn = sf[su, HN0:HN0 + NHN]
+        ht = sf[su, HT0:HT0 + NHT]
+        f, fe = _normal_force(ln, delta, ddot, sf[su, V_IMPACT], reff, meff, pnr, hn)
+        fn = f if f > 0.0 else 0.0
+        vtx = vx - vn * nx
+        vty = vy - vn * ny
+        vtz = vz - vn * nz
+        ftx, fty, ftz, dis_t = _tang_force(lt, nx, ny, nz, vtx, vty, vtz, dt, delta, fn,
+                                           reff, ptr_, ht)
+        fx = fn * nx + ftx
+        fy = fn * ny + fty
+        fz = fn * nz + ftz
+        sf[su, FX] = fx
+        sf[su, FY] = fy
+        sf[su, FZ] = fz
+        # This thread's sums per body (the body pass adds the rows): the force on A and its
+        # torque about A's centre, the reaction on B and its torque about B's centre (the
+        # lever arms as computed above), in fixed point: integer sums do not depend on their
+        # order, so neither on which thread took which chunk (_contacts_forces_claimed), and
+        # A and B get exactly opposite forces.
+        if abs(fx) < FORCE_LIMIT and abs(fy) < FORCE_LIMIT and abs(fz) < FORCE_LIMIT:
+            qx = _fixed(fx)
+            qy = _fixed(fy)
+            qz = _fixed(fz)
+            b_acc[gu, bau, 0] += qx
+            b_acc[gu, bau, 1] += qy
+            b_acc[gu, bau, 2] += qz
+            b_acc[gu, bau, 3] += _fixed(ray * fz - raz * fy)
+            b_acc[gu, bau, 4] += _fixed(raz * fx - rax * fz)
+            b_acc[gu, bau, 5] += _fixed(rax * fy - ray * fx)
+            if bb >= 0:
+                gx = -fx
+                gy = -fy
+                gz = -fz
+                b_acc[gu, bbu, 0] -= qx
+                b_acc[gu, bbu, 1] -= qy
+                b_acc[gu, bbu, 2] -= qz
+                b_acc[gu, bbu, 3] += _fixed(ry * gz - rz * gy)
+                b_acc[gu, bbu, 4] += _fixed(rz * gx - rx * gz)
+                b_acc[gu, bbu, 5] += _fixed(rx * gy - ry * gx)
+        else:
+            bad = s  # NaN, inf or beyond what the sums hold: the run stops with this contact
+        sf[su, FN] = fn
+        sf[su, DDOT] = ddot
+        if energy:
+            _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, ht,
+                         ftx, fty, ftz, vtx, vty, vtz, dis_t)
+        if damage:
+            d = pair_dmg[pr]
+            if d >= 0 and fn > dmg_thr[d]:
+                if si[su, ROW_A] < 0:
+                    need += 1
+                else:
+                    _update_row(si[su, ROW_A], fn, t, cpx, cpy, cpz, ba, b_pos, b_q, d,
+                                dmg_par, l_f)
+                    if bb >= 0:
+                        _update_row(si[su, ROW_B], fn, t, cpx, cpy, cpz, bb, b_pos, b_q, d,
+                                    dmg_par, l_f)
+    chunk_i[c, 1] = bad
+    chunk_i[c, 2] = need
+    chunk_i[c, 5] = nlive  # (column 4, which splits this pass among threads, after it)
+    if gptr is None:
+        chunk_f[c, 0] = worst
+        chunk_i[c, 0] = ws
 
 
 @numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
@@ -312,188 +507,43 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, energy, si, sf, dt, t, s
                             pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
                             pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i,
                             live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach):
-    """Contact start and end (without groups), forces, energies and the ledger of every live
-    slot. Without groups (single spheres and planes; ``gptr`` is None then, and the geometry
-    code is compiled only for such kernels) each slot's geometry is computed here first, as
-    ``contacts_geometry`` would, so its rows are read once a step."""
-    n = si.shape[0]
+    """:func:`_forces_chunk` for chunks ``c0:c1`` into row ``g`` of ``b_acc`` (one block of a
+    fixed split: what ``benchmarks/force_split.py`` times)."""
     gu = numba.uint64(g)
     for c in range(c0, c1):
-        lo, hi = _chunk(c, n)
-        bad = -1
-        need = 0
-        nlive = 0
-        worst = 0.0
-        ws = -1
-        for s in range(lo, hi):
-            su = numba.uint64(s)  # (an unsigned index: no negative-index wraparound to compute)
-            if gptr is None:
-                worst, ws = _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv,
-                                           f_edges, f_verts, me_motion, m_state, live, s_kind,
-                                           s_pa, s_pb, f_plane, f_motion, s_gap, reach, worst,
-                                           ws)
-            if live[su] == 0:
-                continue  # was and is separated: its force columns are already zero
-            if not grouped:
-                # single spheres and planes: no groups pass, so contacts start and end here
-                if si[su, VALID] == 1 and si[su, PREV] == 0:
-                    _start_contact(s, si, sf, t, step)
-                    si[su, LAW] = 1
-                elif si[su, VALID] == 0 and si[su, PREV] == 1:
-                    _end_contact(s, si)
-            live[su] = si[su, VALID]  # what PREV becomes: live at the next step
-            nlive += live[su]
-            if si[su, VALID] == 0 and si[su, PREV] == 0:
-                continue
-            if si[su, VALID] == 0 or si[su, LAW] == 0:
-                sf[su, FX] = 0.0
-                sf[su, FY] = 0.0
-                sf[su, FZ] = 0.0
-                sf[su, FN] = 0.0
-                sf[su, TX] = 0.0
-                sf[su, TY] = 0.0
-                sf[su, TZ] = 0.0
-                sf[su, E_T] = 0.0
-                sf[su, E_EL] = 0.0
-                sf[su, P_N] = 0.0
-                si[su, PREV] = si[su, VALID]
-                continue
-            si[su, PREV] = 1
-            ba = si[su, BODY_A]
-            bb = si[su, BODY_B]
-            bau = numba.uint64(ba)
-            bbu = numba.uint64(bb)  # (used only when bb >= 0)
-            nx = sf[su, NX]
-            ny = sf[su, NY]
-            nz = sf[su, NZ]
-            cpx = sf[su, CPX]
-            cpy = sf[su, CPY]
-            cpz = sf[su, CPZ]
-            delta = sf[su, DELTA]
-            # Lever arms to the pebbles' surface points along the normal (LAMMPS/LIGGGHTS
-            # convention): the tangential force acts at distance r from each pebble centre.
-            # (vx, vy, vz): relative velocity at mid-step, whose dt-multiple is the exact
-            # tangential displacement increment; (ux, uy, uz): predicted at the end of the step,
-            # for the normal damping.
-            pa = numba.uint64(si[su, A])
-            ra = p_rad[pa]
-            sxa = p_pos[pa, 0] - ra * nx
-            sya = p_pos[pa, 1] - ra * ny
-            sza = p_pos[pa, 2] - ra * nz
-            rx = sxa - b_pos[bau, 0]
-            ry = sya - b_pos[bau, 1]
-            rz = sza - b_pos[bau, 2]
-            rax = rx
-            ray = ry
-            raz = rz
-            vx = b_vel[bau, 0] + b_omega[bau, 1] * rz - b_omega[bau, 2] * ry
-            vy = b_vel[bau, 1] + b_omega[bau, 2] * rx - b_omega[bau, 0] * rz
-            vz = b_vel[bau, 2] + b_omega[bau, 0] * ry - b_omega[bau, 1] * rx
-            ux = b_vp[bau, 0] + b_wp[bau, 1] * rz - b_wp[bau, 2] * ry
-            uy = b_vp[bau, 1] + b_wp[bau, 2] * rx - b_wp[bau, 0] * rz
-            uz = b_vp[bau, 2] + b_wp[bau, 0] * ry - b_wp[bau, 1] * rx
-            if bb >= 0:
-                pb = numba.uint64(si[su, B])
-                rb = p_rad[pb]
-                rx = p_pos[pb, 0] + rb * nx - b_pos[bbu, 0]
-                ry = p_pos[pb, 1] + rb * ny - b_pos[bbu, 1]
-                rz = p_pos[pb, 2] + rb * nz - b_pos[bbu, 2]
-                vx -= b_vel[bbu, 0] + b_omega[bbu, 1] * rz - b_omega[bbu, 2] * ry
-                vy -= b_vel[bbu, 1] + b_omega[bbu, 2] * rx - b_omega[bbu, 0] * rz
-                vz -= b_vel[bbu, 2] + b_omega[bbu, 0] * ry - b_omega[bbu, 1] * rx
-                ux -= b_vp[bbu, 0] + b_wp[bbu, 1] * rz - b_wp[bbu, 2] * ry
-                uy -= b_vp[bbu, 1] + b_wp[bbu, 2] * rx - b_wp[bbu, 0] * rz
-                uz -= b_vp[bbu, 2] + b_wp[bbu, 0] * ry - b_wp[bbu, 1] * rx
-                reff = b_req[bau] * b_req[bbu] / (b_req[bau] + b_req[bbu])
-                meff = 1.0 / (b_invm[bau] + b_invm[bbu])
-            else:
-                if si[su, KIND] == PLANE:
-                    mot = pl_motion[si[su, WALL]]
-                else:
-                    mot = me_motion[si[su, WALL]]
-                rx = sxa - m_state[mot, 7] - m_state[mot, 0]
-                ry = sya - m_state[mot, 8] - m_state[mot, 1]
-                rz = sza - m_state[mot, 9] - m_state[mot, 2]
-                wvx = m_state[mot, 10] + m_state[mot, 14] * rz - m_state[mot, 15] * ry
-                wvy = m_state[mot, 11] + m_state[mot, 15] * rx - m_state[mot, 13] * rz
-                wvz = m_state[mot, 12] + m_state[mot, 13] * ry - m_state[mot, 14] * rx
-                vx -= wvx
-                vy -= wvy
-                vz -= wvz
-                ux -= wvx
-                uy -= wvy
-                uz -= wvz
-                reff = b_req[bau]
-                meff = 1.0 / b_invm[bau]
-            vn = vx * nx + vy * ny + vz * nz
-            ddot = -(ux * nx + uy * ny + uz * nz)
-            if si[su, NEW] == 1:
-                sf[su, V_IMPACT] = ddot
-                si[su, NEW] = 0
-            pr = numba.uint64(si[su, PAIR])
-            ln = pair_nlaw[pr]
-            lt = pair_tlaw[pr]
-            pnr = pn[pr]
-            ptr_ = pt[pr]
-            hn = sf[su, HN0:HN0 + NHN]
-            ht = sf[su, HT0:HT0 + NHT]
-            f, fe = _normal_force(ln, delta, ddot, sf[su, V_IMPACT], reff, meff, pnr, hn)
-            fn = f if f > 0.0 else 0.0
-            vtx = vx - vn * nx
-            vty = vy - vn * ny
-            vtz = vz - vn * nz
-            ftx, fty, ftz, dis_t = _tang_force(lt, nx, ny, nz, vtx, vty, vtz, dt, delta, fn,
-                                               reff, ptr_, ht)
-            fx = fn * nx + ftx
-            fy = fn * ny + fty
-            fz = fn * nz + ftz
-            sf[su, FX] = fx
-            sf[su, FY] = fy
-            sf[su, FZ] = fz
-            # This block's sums per body (the body pass adds the blocks in order): the force
-            # on A and its torque about A's centre, the reaction on B and its torque about B's
-            # centre (the lever arms as computed above). In slot order within the block, so
-            # the sums are deterministic for a given partition into blocks.
-            b_acc[gu, bau, 0] += fx
-            b_acc[gu, bau, 1] += fy
-            b_acc[gu, bau, 2] += fz
-            b_acc[gu, bau, 3] += ray * fz - raz * fy
-            b_acc[gu, bau, 4] += raz * fx - rax * fz
-            b_acc[gu, bau, 5] += rax * fy - ray * fx
-            if bb >= 0:
-                gx = -fx
-                gy = -fy
-                gz = -fz
-                b_acc[gu, bbu, 0] -= fx
-                b_acc[gu, bbu, 1] -= fy
-                b_acc[gu, bbu, 2] -= fz
-                b_acc[gu, bbu, 3] += ry * gz - rz * gy
-                b_acc[gu, bbu, 4] += rz * gx - rx * gz
-                b_acc[gu, bbu, 5] += rx * gy - ry * gx
-            sf[su, FN] = fn
-            sf[su, DDOT] = ddot
-            if energy:
-                _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, ht,
-                             ftx, fty, ftz, vtx, vty, vtz, dis_t)
-            if not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(fz)):
-                bad = s
-            if damage:
-                d = pair_dmg[pr]
-                if d >= 0 and fn > dmg_thr[d]:
-                    if si[su, ROW_A] < 0:
-                        need += 1
-                    else:
-                        _update_row(si[su, ROW_A], fn, t, cpx, cpy, cpz, ba, b_pos, b_q, d,
-                                    dmg_par, l_f)
-                        if bb >= 0:
-                            _update_row(si[su, ROW_B], fn, t, cpx, cpy, cpz, bb, b_pos, b_q, d,
-                                        dmg_par, l_f)
-        chunk_i[c, 1] = bad
-        chunk_i[c, 2] = need
-        chunk_i[c, 5] = nlive  # (column 4, which splits this pass among threads, after it)
-        if gptr is None:
-            chunk_f[c, 0] = worst
-            chunk_i[c, 0] = ws
+        _forces_chunk(c, gu, grouped, damage, energy, si, sf, dt, t, step, p_pos,
+                          p_rad, b_pos, b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state,
+                          pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
+                          pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i,
+                          live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
+
+
+@numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+def _contacts_forces_claimed(own, nblk, claims, grouped, damage, energy, si, sf, dt, t, step, p_pos,
+                             p_rad, b_pos, b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state,
+                             pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
+                             pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i,
+                             live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap,
+                             reach):
+    """:func:`_forces_chunk` for the chunks this thread claims: those of its own block of the
+    balanced split (:func:`_balanced`) first, then what is left of the others' (the body pass's
+    scheme, ``kernel_static._bodies_chunks``), all into its row ``own`` of ``b_acc``. Which
+    thread computes a chunk changes no bit: the sums are in fixed point (:func:`_fixed`)."""
+    gu = numba.uint64(own)
+    n = si.shape[0]
+    for turn in range(nblk):
+        blk = (own + turn) % nblk
+        c0 = numba.int64(_balanced(blk, nblk, n, chunk_i))
+        c1 = numba.int64(_balanced(blk + 1, nblk, n, chunk_i))
+        while True:
+            c = c0 + fetch_add(claims, CLAIM_STRIDE * blk, 1)
+            if c >= c1:
+                break
+            _forces_chunk(c, gu, grouped, damage, energy, si, sf, dt, t, step, p_pos,
+                          p_rad, b_pos, b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state,
+                          pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
+                          pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f, chunk_i,
+                          live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
 
 
 @numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
@@ -565,7 +615,10 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
                           f_plane, f_motion, s_gap, reach, nt)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                         live, nt)
-    contacts_forces(grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
+    # one chunk counter per block, each on a cache line of its own
+    claims = np.zeros(CLAIM_STRIDE * (NCHUNK + 1), dtype=np.int64)
+    contacts_forces(claims, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos,
+                    b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
                     b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,

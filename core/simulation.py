@@ -27,6 +27,7 @@ from producedem.core.body_parameters import (
     combine_rules,
 )
 from producedem.core.errors import ParameterError, SimulationError
+from producedem.core.kernel_static import FORCE_LIMIT
 from producedem.core.motion import FIXED, ROTATION, Motion, motion_state_py
 from producedem.core.parameters import resolve
 from producedem.core.rigid import matrix_from_quat, quat_from_matrix
@@ -574,10 +575,13 @@ class Simulation:
         precompile.wait(child)
         # advance itself too, and the thread pool: loading the step kernel from the cache
         # (24-67 ms) and starting the threads (6 ms) at the first run() put start-up into
-        # the run's own time (timings["run"], the benchmark's loop timer).
+        # the run's own time (timings["run"], the benchmark's loop timer). The threads first:
+        # parallel code compiled before Numba's threading layer is launched was cached in a
+        # form that crashed the next process loading it (tests/core/test_core_infrastructure's
+        # second-process test after a clump scene).
+        numba.get_num_threads()
         self._kernel.advance.compile(precompile.signature(self._kernel, "advance",
                                                           self._args()))
-        numba.get_num_threads()
         self.timings["compile"] += _time.perf_counter() - t0
         self._ready = True
 
@@ -980,7 +984,7 @@ class Simulation:
         nt = int(self.ctl_i[L.C_FLAGS]) // L.FLAG_THREADS
         shape = (min(nt, L.NCHUNK) if nt >= 1 else 1, self.nb, 6)
         if self.b_acc is None or self.b_acc.shape != shape:
-            self.b_acc = np.zeros(shape)
+            self.b_acc = np.zeros(shape, dtype=np.int64)  # fixed point: kernel_static.ACC_SCALE
         return self.b_acc
 
     def _kinematic_args(self):
@@ -1088,7 +1092,7 @@ class Simulation:
 
     def _raise_error(self):
         # a force pass stopped by the error left its sums unread: the next run starts clean
-        self.b_acc[...] = 0.0
+        self.b_acc[...] = 0
         code = int(self.ctl_i[L.C_ERR_CODE])
         step = int(self.ctl_i[L.C_ERR_STEP])
         body = int(self.ctl_i[L.C_ERR_BODY])
@@ -1108,6 +1112,10 @@ class Simulation:
                 f"runaway overlap {where}: overlap {self.sf[slot, L.DELTA]:.4g} m = "
                 f"{ratio:.0%} of the body radius {r:.4g} m (limit max_overlap = "
                 f"{self.max_overlap:.0%}); reduce dt or check the contact parameters")
+        if slot >= 0:
+            raise SimulationError(
+                f"non-finite state (NaN or inf) {where}: its force is not finite or at least "
+                f"{FORCE_LIMIT:g} N (the most a contact may exert)")
         raise SimulationError(f"non-finite state (NaN or inf) {where}")
 
     # -- state access ---------------------------------------------------------------------

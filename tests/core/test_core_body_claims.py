@@ -59,13 +59,15 @@ def _body_pass(sim, blocks, acc):
 def test_every_chunk_is_moved_once_on_any_number_of_blocks():
     sim = _settling()
     sim.run(steps=300)
-    # force sums as the force pass leaves them: spread over two blocks' rows
+    # force sums as the force pass leaves them (fixed point, kernel_static.ACC_SCALE), spread
+    # over two threads' rows. (The kernel's own dtype: a second type signature of the parallel
+    # pass in Numba's cache can make a later process load mismatched code, numba#10128.)
     rng = np.random.default_rng(0)
-    acc = np.zeros((2, sim.nb, 6))
-    acc[0] = rng.normal(0.0, 1.0, (sim.nb, 6))
-    acc[1] = rng.normal(0.0, 1.0, (sim.nb, 6))
+    acc = np.zeros((2, sim.nb, 6), dtype=np.int64)
+    acc[0] = rng.integers(-2 ** 33, 2 ** 33, (sim.nb, 6))
+    acc[1] = rng.integers(-2 ** 33, 2 ** 33, (sim.nb, 6))
     ref = _body_pass(sim, 1, acc)
-    assert np.all(ref["b_acc"] == 0.0)  # gathered and zeroed
+    assert np.all(ref["b_acc"] == 0)  # gathered and zeroed
     assert not np.array_equal(ref["b_pos"], sim.b_pos)  # the pass did move the bodies
     for blocks in (2, 3, 4, 16):
         got = _body_pass(sim, blocks, acc)

@@ -12,6 +12,7 @@ import pytest
 
 from producedem.core import codegen
 from producedem.core.errors import ParameterError, SimulationError
+from producedem.core.kernel_static import ACC_UNIT
 from producedem.core.simulation import Simulation
 
 R = 0.035
@@ -193,8 +194,9 @@ def test_checkpoint_restore_resumes_exactly_on_two_threads():
 
 @pytest.mark.parametrize("threads", [1, 2])
 def test_body_forces_are_the_sums_of_their_contact_forces(threads):
-    # The body pass adds up what the force pass's blocks summed per body; checked against the
-    # contact table: the force on A, its reaction on B (Newton's third law).
+    # The body pass adds up what the force pass's threads summed per body; checked against the
+    # contact table: the force on A, its reaction on B (Newton's third law). The sums are in
+    # fixed point (kernel_static.ACC_SCALE): each contact force is rounded to half a unit.
     sim = small_box()
     sim.threads = threads
     for steps in (2500, 1):
@@ -206,7 +208,11 @@ def test_body_forces_are_the_sums_of_their_contact_forces(threads):
         np.add.at(want, c["body_b"][other], -c["force"][other])
         assert np.count_nonzero(np.any(want != 0.0, axis=1)) >= 4  # several bodies in contact
         scale = np.abs(c["force"]).max()
-        np.testing.assert_allclose(sim.b_force, want, rtol=0, atol=1e-12 * scale)
+        per_body = np.bincount(np.concatenate([c["body_a"], c["body_b"][other]]),
+                               minlength=sim.nb).max()
+        tol = 0.5 * ACC_UNIT * per_body + 1e-12 * scale
+        assert tol < 1e-8 * scale  # still far below any one contact force
+        np.testing.assert_allclose(sim.b_force, want, rtol=0, atol=tol)
 
 
 def test_bad_inputs_name_the_parameter():

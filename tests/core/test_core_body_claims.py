@@ -3,6 +3,8 @@ core/atomics.fetch_add): every chunk must be moved exactly once, whatever the nu
 and threads, so the pass gives the same bits on one block as on several. A chunk moved twice
 would kick its bodies twice; one skipped would leave them behind."""
 
+import re
+
 import numba
 import numpy as np
 import pytest
@@ -26,8 +28,8 @@ def _settling(n=150):
         sim.add_plane(0.25 * e + np.array([0, 0, 0.5]) * e[2], -e)
     rng = np.random.default_rng(3)
     for i in range(n):
-        p = np.array([-0.2 + 0.065 * (i % 6), -0.2 + 0.065 * ((i // 6) % 6),
-                      -0.2 + 0.065 * (i // 36)]) + rng.uniform(-1e-3, 1e-3, 3)
+        p = np.array([-0.2 + 0.0605 * (i % 6), -0.2 + 0.0605 * ((i // 6) % 6),
+                      -0.2 + 0.0605 * (i // 36)]) + rng.uniform(-2e-4, 2e-4, 3)
         sim.add_sphere(p, R, 778.0, material="ball", velocity=rng.uniform(-0.2, 0.2, 3))
     peb = np.array([[-0.01, 0.0, 0.0, 0.015], [0.01, 0.0, 0.0, 0.015]])
     sim.add_clump((0.15, 0.15, 0.2), peb, 0.1, (1.0e-5, 1.2e-5, 1.4e-5), 0.02,
@@ -102,3 +104,33 @@ def test_fetch_add_returns_the_old_value():
     assert twice(np.zeros(4, dtype=np.int64)) == (0, 5, 4)
     with pytest.raises(numba.TypingError):
         numba.njit(lambda a: fetch_add(a, 0, 1))(np.zeros(4))  # float64: refused
+
+
+def test_one_and_two_threads_give_the_same_bits():
+    """The force sums are in fixed point (kernel_static.ACC_SCALE) and every chunk of both
+    passes goes to whichever thread claims it: the trajectory cannot depend on the threads."""
+    runs = []
+    for threads in (1, 2):
+        sim = _settling()
+        sim.threads = threads
+        sim.run(steps=400)
+        runs.append((sim.b_pos.copy(), sim.b_vel.copy(), sim.b_q.copy(), sim.b_L.copy(),
+                     sim.contacts()))
+    (p1, v1, q1, l1, c1), (p2, v2, q2, l2, c2) = runs
+    for a, b in ((p1, p2), (v1, v2), (q1, q2), (l1, l2)):
+        np.testing.assert_array_equal(a, b)
+    assert len(c1["force"]) > 50
+    np.testing.assert_array_equal(c1["force"], c2["force"])
+
+
+def test_a_contact_force_beyond_the_sums_range_stops_the_run():
+    from producedem.core.errors import SimulationError
+    from producedem.core.kernel_static import FORCE_LIMIT
+
+    sim = Simulation(gravity=(0, 0, 0), dt=1e-9)
+    # 0.3 mm into a plane at E* = 1e12 Pa: about 1.2e6 N
+    sim.add_plane((0, 0, 0), (0, 0, 1))
+    sim.add_sphere((0, 0, R - 3e-4), R, 778.0, material="ball")
+    sim.set_pair("ball", "wall", "hertz", {"E_star": 1e12}, "none", {})
+    with pytest.raises(SimulationError, match=re.escape(f"at least {FORCE_LIMIT:g} N")):
+        sim.run(steps=2)

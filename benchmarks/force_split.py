@@ -52,8 +52,8 @@ def main(argv: list[str] | None = None) -> int:
             fn(c0, c1, 0, *args)
 
     def args():
-        # _contacts_forces_chunks's arguments after (c0, c1, g), as contacts_forces passes them
-        return (False, False, s.si, s.sf, s.dt, s.ctl_f[L.C_T], int(s.ctl_i[L.C_STEP]),
+        # _contacts_forces_chunks's arguments after (c0, c1, g) (grouped, damage, energy, ...)
+        return (False, False, True, s.si, s.sf, s.dt, s.ctl_f[L.C_T], int(s.ctl_i[L.C_STEP]),
                 s.p_pos, s.p_rad, s.b_pos, s.b_vel, s.b_omega, s.b_vp, s.b_wp, s.b_q, s.b_invm,
                 s.b_req, s.m_state, s.pl_motion, s.me_motion, s.pl_p, s.pl_n,
                 *s._mesh_args()[:3], s.pair_nlaw, s.pair_tlaw, s.pair_dmg, s.pn, s.pt,

@@ -1,8 +1,9 @@
 """An atomic integer add for the kernel's parallel passes (Numba has none on the CPU).
 
-The body pass hands out chunks of bodies to whichever thread is free (``kernel_static.bodies``):
-each thread takes its own block's chunks through a counter and, when done, takes what is left
-of the other blocks' through theirs. Claiming a chunk is one ``fetch_add`` on that counter.
+The body pass and the force pass hand out their chunks to whichever thread is free
+(``kernel_static._bodies_chunks``, the kernel's ``_contacts_forces_claimed``): each thread takes
+its own block's chunks through a counter and, when done, takes what is left of the other
+blocks' through theirs. Claiming a chunk is one ``fetch_add`` on that counter.
 """
 
 from __future__ import annotations

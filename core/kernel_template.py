@@ -615,12 +615,12 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
                           f_plane, f_motion, s_gap, reach, nt)
         contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                         live, nt)
-    # one chunk counter per block, each on a cache line of its own
-    claims = np.zeros(CLAIM_STRIDE * (NCHUNK + 1), dtype=np.int64)
+    # one chunk counter per block (contacts_forces runs at most _blocks(nt)), each on a cache
+    # line of its own
+    claims = np.zeros(CLAIM_STRIDE * (_blocks(nt) + 1), dtype=np.int64)
     contacts_forces(claims, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos,
-                    b_vel,
-                    b_omega, b_vp, b_wp, b_q, b_invm,
-                    b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts,
+                    b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion,
+                    me_motion, pl_p, pl_n, fv, f_edges, f_verts,
                     pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par, dmg_thr, l_f, chunk_f,
                     chunk_i, live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap,
                     reach, nt)

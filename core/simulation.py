@@ -915,11 +915,11 @@ class Simulation:
             return
         self.w_pairs = np.ascontiguousarray(wp)
         self.w_lim = np.clip(gaps, self.skin, reach)
-        gaps = bp.body_wall_gaps(self.b_pos, self.b_rb, self.pl_p, self.pl_n, self.m_state,
-                                 self.me_motion, self.fv, self.g_lo, self.g_dims,
-                                 self.g_ptr_off, self.g_ptr, self.g_idx_off, self.g_idx,
-                                 self.me_f0, reach)
-        self.b_wlim = np.clip(gaps, self.skin, reach)
+        wall_gaps = bp.body_wall_gaps(self.b_pos, self.b_rb, self.pl_p, self.pl_n,
+                                      self.m_state, self.me_motion, self.fv, self.g_lo,
+                                      self.g_dims, self.g_ptr_off, self.g_ptr, self.g_idx_off,
+                                      self.g_idx, self.me_f0, reach)
+        self.b_wlim = np.clip(wall_gaps, self.skin, reach)
 
     def _compact_slots(self) -> None:
         """The kernel's compact per-slot columns: pebbles and kind (read every step for every

@@ -61,8 +61,8 @@ def _locate(fn: Callable, what: str) -> tuple[str, str]:
 def _dispatch(fname: str, args: str, calls: Sequence[str], default: str) -> str:
     """``fname(which, args)`` calling ``calls[which]``; indices naming the same function share
     one branch (damage sets are one function with different parameters: one inlined copy)."""
-    lines = ["@numba.njit(forceinline=True, error_model='numpy', _nrt=False, "
-             "no_cfunc_wrapper=True)",
+    lines = ["@numba.njit(fastmath=CONTRACT, forceinline=True, error_model='numpy', "
+             "_nrt=False, no_cfunc_wrapper=True)",
              f"def {fname}(which, {args}):"]
     branches: dict[str, list[int]] = {}
     for i, c in enumerate(calls):
@@ -111,6 +111,7 @@ def generate_source(normal_laws, tangential_laws, reductions,
         "import math",
         "import numba",
         "import numpy as np",
+        "from producedem.core.fp import CONTRACT",
         *imports,
         "",
         f"HN0 = {NF_BASE}",
@@ -131,7 +132,8 @@ def generate_source(normal_laws, tangential_laws, reductions,
     src += kernel_template.BODY
     return src, sorted(set(modules) | {"producedem.core.layout", "producedem.core.motion",
                                        "producedem.core.kernel_static",
-                                       "producedem.core.rigid", "producedem.core.trigeom"})
+                                       "producedem.core.rigid", "producedem.core.trigeom",
+                                       "producedem.core.fp"})
 
 
 def _module_text(mod: str) -> str:

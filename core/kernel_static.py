@@ -22,6 +22,7 @@ import numba
 import numpy as np
 
 from producedem.core.atomics import fetch_add
+from producedem.core.fp import CONTRACT
 from producedem.core.layout import (
     BODY_A,
     BODY_B,
@@ -61,7 +62,7 @@ from producedem.core.rigid import cos_sinc, free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _chunk(c, n):
     return (c * n) // NCHUNK, ((c + 1) * n) // NCHUNK
 
@@ -91,7 +92,8 @@ ACC_UNIT = 1.0 / ACC_SCALE
 FORCE_LIMIT = 1.0e6
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _fixed(x):
     """``x`` [N or N m] in units of ``ACC_UNIT``, rounded to the nearest (int64)."""
     return numba.int64(math.floor(x * ACC_SCALE + 0.5))
@@ -102,7 +104,7 @@ def _fixed(x):
 CLAIM_STRIDE = 8
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _blocks(nt):
     """Parallel iterations for ``nt`` threads (``NCALL`` when not known): one per thread."""
     if nt < 1:
@@ -110,7 +112,7 @@ def _blocks(nt):
     return min(nt, NCHUNK)
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _first(g, nb):
     """First chunk of block ``g`` of ``nb``, as uint64: the outer typing pass sees ``g`` as
     int64, the gufunc as uint64, and one type means one compile of the chunk function."""
@@ -127,7 +129,8 @@ def _first(g, nb):
 LIVE_COST = 40
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _balanced(g, nb, n, chunk_i):
     """First chunk of block ``g`` of ``nb`` blocks of about equal work for the slot passes, from
     the touching slots each chunk had at the last force pass (``chunk_i[c, 4]``): touching
@@ -156,7 +159,8 @@ def _balanced(g, nb, n, chunk_i):
     return numba.uint64(NCHUNK)
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
               m_state):
     """Overlap, normal (B -> A) and contact point of slot s at the current positions.
@@ -249,7 +253,8 @@ def _geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, 
     return delta, rmin
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _start_contact(s, si, sf, t, step):
     # Stable, unique and independent of thread scheduling: creation step and slot.
     si[s, CID] = step * 16777216 + s
@@ -261,7 +266,8 @@ def _start_contact(s, si, sf, t, step):
         sf[s, k] = 0.0
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _end_contact(s, si):
     si[s, CID] = -1
     si[s, LAW] = 0
@@ -269,7 +275,8 @@ def _end_contact(s, si):
     si[s, ROW_B] = -1
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_motion, s_gap,
               reach):
     """Whether slot ``s``, apart at the last step, is still apart, from the compact columns
@@ -313,7 +320,8 @@ def _rejected(s, live, s_kind, s_pa, s_pb, p_pos, p_rad, m_state, f_plane, f_mot
     return False
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts, me_motion,
                    m_state, live, s_kind, s_pa, s_pb, f_plane, f_motion, s_gap, reach, worst,
                    ws):
@@ -332,7 +340,8 @@ def _slot_geometry(s, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
     return worst, ws
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, parallel=True, error_model="numpy",
+            no_cfunc_wrapper=True)
 def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_verts,
                       me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb, s_kind,
                       f_plane, f_motion, s_gap, reach, nt=0):
@@ -348,7 +357,7 @@ def contacts_geometry(si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges, f_ve
                                   f_motion, s_gap, reach)
 
 
-@numba.njit(cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, fv, f_edges,
                               f_verts, me_motion, m_state, chunk_f, chunk_i, live, s_pa, s_pb,
                               s_kind, f_plane, f_motion, s_gap, reach):
@@ -368,7 +377,8 @@ def _contacts_geometry_chunks(c0, c1, si, sf, p_pos, p_rad, b_req, pl_p, pl_n, f
         chunk_i[c, 0] = ws
 
 
-@numba.njit(forceinline=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
 def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     """Edge/vertex contact already represented by a face/edge contact of the same pebble
     (``idx[:nl]``: the group's live slots, the only ones that can touch)."""
@@ -399,7 +409,7 @@ def _facet_rejected(s, idx, nl, si, f_edges, f_verts, e_verts):
     return False
 
 
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n):
     for m in range(m_kind.shape[0]):
         motion_state(m_kind[m], m_par[m], t, m_state[m])
@@ -416,7 +426,8 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
-@numba.njit(cache=True, parallel=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, parallel=True, error_model="numpy",
+            no_cfunc_wrapper=True)
 def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, b_mode,
            b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_pos0, b_q0,
            b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos, m_state, chunk_f, chunk_i, b_rot,
@@ -438,7 +449,7 @@ def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, 
                        chunk_i, b_rot)
 
 
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force,
                    b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp,
                    b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos,
@@ -720,7 +731,7 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
                 chunk_f[c, 4] = pmax
 
 
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def wall_displacement(m_state, m_ref, m_extent):
     worst = 0.0
     for m in range(m_state.shape[0]):
@@ -737,14 +748,14 @@ def wall_displacement(m_state, m_ref, m_extent):
     return worst
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _turned(q0w, q0x, q0y, q0z, qw, qx, qy, qz):
     """Angle [rad] turned from orientation q0 to q."""
     rw, rx, ry, rz = qmul(q0w, -q0x, -q0y, -q0z, qw, qx, qy, qz)
     return 2.0 * math.asin(min(math.sqrt(rx * rx + ry * ry + rz * rz), 1.0))
 
 
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall_disp,
                  m_state, m_ref, me_motion, meshes_only, fv):
     """Slack [m] left before the candidate lists may go stale; negative when they may have.
@@ -805,7 +816,7 @@ def watch_margin(b_pos, b_ref_pos, b_rot, b_offmax, w_pairs, w_lim, b_wlim, wall
     return margin
 
 
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def _check_bodies(ctl_i, chunk_i):
     """False (and the error recorded) when the body pass found a non-finite body."""
     for c in range(NCHUNK):

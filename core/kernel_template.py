@@ -23,6 +23,7 @@ from producedem.core.rigid import free_rotation, qmul, qrot, qrot_inv
 from producedem.core.trigeom import closest_on_triangle
 
 from producedem.core.atomics import fetch_add
+from producedem.core.fp import CONTRACT
 from producedem.core.kernel_static import (CLAIM_STRIDE, FORCE_LIMIT, _balanced, _blocks,
     _check_bodies, _chunk, _end_contact, _fixed, _facet_rejected, _first, _slot_geometry,
     _start_contact, bodies, contacts_geometry, update_walls, wall_displacement, watch_margin)
@@ -34,7 +35,7 @@ from producedem.core.kernel_static import (CLAIM_STRIDE, FORCE_LIMIT, _balanced,
 REASSIGN_MARGIN = 0.05
 
 
-@numba.njit(error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
 def _covers(l, k, red, cp, act, pp):
     """Whether acting contact ``l`` alone would suppress contact ``k`` (the strategy asked with
     the one-slot range ``l:l+1``)."""
@@ -45,7 +46,7 @@ def _covers(l, k, red, cp, act, pp):
     return not free
 
 
-@numba.njit(error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
 def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
     """Whether some touching suppressed contact is no longer covered by an acting contact at
     least about as deep (REASSIGN_MARGIN) that would suppress it: then the group's acting set
@@ -67,7 +68,7 @@ def _cluster_stale(idx, nl, si, sf, cp, act, red, pp):
     return False
 
 
-@numba.njit(error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
 def _swap_identity(g, l, si, sf):
     """Swap contact identity and history between slots ``g`` and ``l`` (same body pair): id,
     ledger rows, first-touch speed, creation time, law history and last step's tangential
@@ -86,7 +87,7 @@ def _swap_identity(g, l, si, sf):
         sf[l, col] = v
 
 
-@numba.njit(error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
 def _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1):
     """Choose the group's acting contacts again, deepest first, and hand each new acting
     contact the identity of the nearest former acting contact that would suppress it.
@@ -149,7 +150,8 @@ def _reassign(idx, nl, order, losers, si, sf, cp, act, red, pp, s0, s1):
             si[s, LAW] = 0
 
 
-@numba.njit(cache=True, parallel=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, parallel=True, error_model='numpy',
+            no_cfunc_wrapper=True)
 def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t, step,
                     live, nt=0):
     """All chunks in parallel through :func:`_contacts_groups_chunks` (``nt`` threads, see
@@ -160,7 +162,7 @@ def contacts_groups(si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd,
                                 f_edges, f_verts, e_verts, pair_red, prd, t, step, live)
 
 
-@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts, pair_red, prd, t,
                             step, live):
     """Per body pair: facet de-duplication, contact start/end, inheritance, reduction.
@@ -240,7 +242,8 @@ def _contacts_groups_chunks(c0, c1, si, sf, gptr, act, f_edges, f_verts, e_verts
                     _end_contact(s, si)
 
 
-@numba.njit(forceinline=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model='numpy', _nrt=False,
+            no_cfunc_wrapper=True)
 def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
     if fn > l_f[row, L_PF]:
         l_f[row, L_PF] = fn
@@ -259,7 +262,8 @@ def _update_row(row, fn, t, cpx, cpy, cpz, b, b_pos, b_q, d, dmg_par, l_f):
         l_f[row, L_BD] = bd
 
 
-@numba.njit(forceinline=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model='numpy', _nrt=False,
+            no_cfunc_wrapper=True)
 def _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, ht, ftx, fty, ftz,
                  vtx, vty, vtz, dis_t):
     """The energy bookkeeping of acting slot ``su`` after its forces (``energy_bookkeeping``):
@@ -285,7 +289,8 @@ def _book_energy(su, sf, dt, delta, fn, fe, ddot, reff, ln, lt, pnr, ptr_, hn, h
     sf[su, E_T] = e_t
 
 
-@numba.njit(cache=True, parallel=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, parallel=True, error_model='numpy',
+            no_cfunc_wrapper=True)
 def contacts_forces(claims, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos,
                     b_vel,
                     b_omega, b_vp, b_wp, b_q, b_invm,
@@ -307,7 +312,8 @@ def contacts_forces(claims, grouped, damage, energy, si, sf, dt, t, step, p_pos,
                                 s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
 
 
-@numba.njit(forceinline=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model='numpy', _nrt=False,
+            no_cfunc_wrapper=True)
 def _forces_chunk(c, gu, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad, b_pos, b_vel,
                   b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p,
                   pl_n, fv, f_edges, f_verts, pair_nlaw, pair_tlaw, pair_dmg, pn, pt, dmg_par,
@@ -501,7 +507,7 @@ def _forces_chunk(c, gu, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_
         chunk_i[c, 0] = ws
 
 
-@numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
 def _contacts_forces_chunks(c0, c1, g, grouped, damage, energy, si, sf, dt, t, step, p_pos, p_rad,
                             b_pos, b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state,
                             pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
@@ -518,7 +524,7 @@ def _contacts_forces_chunks(c0, c1, g, grouped, damage, energy, si, sf, dt, t, s
                           live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
 
 
-@numba.njit(cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', _nrt=False, no_cfunc_wrapper=True)
 def _contacts_forces_claimed(own, nblk, claims, grouped, damage, energy, si, sf, dt, t, step, p_pos,
                              p_rad, b_pos, b_vel, b_omega, b_vp, b_wp, b_q, b_invm, b_req, m_state,
                              pl_motion, me_motion, pl_p, pl_n, fv, f_edges, f_verts, pair_nlaw,
@@ -546,7 +552,7 @@ def _contacts_forces_claimed(own, nblk, claims, grouped, damage, energy, si, sf,
                           live, b_acc, s_pa, s_pb, s_kind, f_plane, f_motion, gptr, s_gap, reach)
 
 
-@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _needs_rows(chunk_i):
     """Whether the last force pass found an acting contact above its damage threshold with no
     ledger row yet (counted per chunk), so the serial scan of every slot is skipped otherwise."""
@@ -556,7 +562,7 @@ def _needs_rows(chunk_i):
     return False
 
 
-@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ctl_i):
     """Give every acting contact above its damage threshold its ledger rows (sequential, so
     row numbers are deterministic). Idempotent; False when the ledger is too small."""
@@ -592,7 +598,7 @@ def ledger_alloc(si, sf, t, b_pos, b_q, pair_dmg, dmg_par, dmg_thr, l_i, l_f, ct
     return True
 
 
-@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_omega,
             b_vp, b_wp, b_q, b_invm, b_req, m_state, pl_motion, me_motion, pl_p, pl_n, fv,
             f_edges, f_verts,
@@ -651,7 +657,7 @@ def _forces(ctl_i, ctl_f, dt, si, sf, gptr, act, p_pos, p_rad, b_pos, b_vel, b_o
     return True
 
 
-@numba.njit(cache=True, error_model='numpy', no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model='numpy', no_cfunc_wrapper=True)
 def advance(ctl_i, ctl_f, dt, gravity, skin,
             b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_invm, b_inertia, b_mode, b_motion,
             b_pos0,

@@ -15,6 +15,7 @@ import numba
 import numpy as np
 
 from producedem.core.errors import ParameterError
+from producedem.core.fp import CONTRACT
 from producedem.core.rigid import qrot_inv
 
 FIXED, CONSTANT_VELOCITY, SINE, ROTATION = 0, 1, 2, 3
@@ -90,7 +91,7 @@ def rotation(center, axis, rpm: float) -> Motion:
     return Motion(ROTATION, (*c, *a, rpm * 2 * math.pi / 60.0))
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def to_reference(ms, mot, x, y, z):
     """Point (x, y, z) [m] mapped back to the reference (t = 0) frame of the motion whose state
     is row ``mot`` of ``ms``: ``x0 = c + R^-1 (x - d - c)``. Meshes are searched there."""
@@ -102,7 +103,7 @@ def to_reference(ms, mot, x, y, z):
     return lx + cx, ly + cy, lz + cz
 
 
-@numba.njit(cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
 def motion_state(kind, par, t, out):
     """Fill ``out`` (16,) with the state of a motion at time ``t`` [s]."""
     out[:] = 0.0

@@ -11,8 +11,10 @@ import math
 import numba
 import numpy as np
 
+from producedem.core.fp import CONTRACT
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qmul(aw, ax, ay, az, bw, bx, by, bz):
     """Hamilton product ``a b``."""
     return (aw * bw - ax * bx - ay * by - az * bz,
@@ -21,7 +23,7 @@ def qmul(aw, ax, ay, az, bw, bx, by, bz):
             aw * bz + ax * by - ay * bx + az * bw)
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qrot(w, x, y, z, vx, vy, vz):
     """Rotate ``v`` by the unit quaternion ``q`` (body -> world)."""
     # t = 2 q_vec x v ; v' = v + w t + q_vec x t
@@ -33,13 +35,13 @@ def qrot(w, x, y, z, vx, vy, vz):
             vz + w * tz + (x * ty - y * tx))
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def qrot_inv(w, x, y, z, vx, vy, vz):
     """Rotate ``v`` by the conjugate of ``q`` (world -> body)."""
     return qrot(w, -x, -y, -z, vx, vy, vz)
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def cos_sinc(x2):
     """``cos(x)`` and ``sin(x) / x`` (1 at 0) from ``x2 = x * x``. Below x = 0.002 rad (a turn
     of 0.004 rad per step: 200 rad/s at dt = 2e-5 s) by their Taylor series to the x^4 term
@@ -51,7 +53,7 @@ def cos_sinc(x2):
     return math.cos(x), math.sin(x) / x
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
     # Exact flow of the split Hamiltonian pi_k^2 / (2 I_k): the body turns by phi about its
     # axis k and the body-frame angular momentum turns by -phi about the same axis.
@@ -75,7 +77,7 @@ def _axis_rotation(k, phi, qw, qx, qy, qz, p0, p1, p2):
 _K0, _K1, _K2 = numba.int64(0), numba.int64(1), numba.int64(2)
 
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def free_rotation(qw, qx, qy, qz, p0, p1, p2, i0, i1, i2, h):
     """Advance a free rigid body's orientation by ``h`` [s] (symplectic splitting).
 

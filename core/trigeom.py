@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import numba
 
+from producedem.core.fp import CONTRACT
 
-@numba.njit(forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
+
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", no_cfunc_wrapper=True)
 def closest_on_triangle(px, py, pz, ax, ay, az, bx, by, bz, cx, cy, cz):
     """Closest point to p on triangle abc and its feature code."""
     abx = bx - ax

@@ -85,7 +85,10 @@ def test_numba_and_numpy_agree_on_a_dense_sweep():
         p = np.asarray(_set(name).params)
         vec = np.array(evaluate_array(pf, p)).T
         jit = np.array([evaluate(x, p) for x in pf])
-        np.testing.assert_array_equal(vec, jit)
+        # Agreement to rounding, not to the bit: evaluate() may be the copy compiled inside
+        # the step kernel, whose multiply-adds are fused (core/fp.py), and the cancellation in
+        # a * pf - b (9.2418 * 59 - 540.01) magnifies one rounding to ~30 ulps of the result.
+        np.testing.assert_allclose(jit, vec, rtol=1e-12, atol=1e-12)
 
 
 def test_nan_force_gives_nan():

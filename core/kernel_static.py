@@ -426,6 +426,181 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _gathered(b_acc, iu):
+    """Body ``iu``'s force and torque [N, N m]: the sum of every force-pass row of ``b_acc``
+    (fixed point, :func:`_fixed`), which it zeroes for the next force pass."""
+    ix = numba.int64(0)
+    iy = numba.int64(0)
+    iz = numba.int64(0)
+    jx = numba.int64(0)
+    jy = numba.int64(0)
+    jz = numba.int64(0)
+    for g in range(b_acc.shape[0]):
+        ix += b_acc[g, iu, 0]
+        iy += b_acc[g, iu, 1]
+        iz += b_acc[g, iu, 2]
+        jx += b_acc[g, iu, 3]
+        jy += b_acc[g, iu, 4]
+        jz += b_acc[g, iu, 5]
+        for k in range(6):
+            b_acc[g, iu, k] = 0
+    return (ix * ACC_UNIT, iy * ACC_UNIT, iz * ACC_UNIT, jx * ACC_UNIT, jy * ACC_UNIT,
+            jz * ACC_UNIT)
+
+
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _isotropic_turn(iu, dt, h, lx, ly, lz, tx, ty, tz, b_inertia, b_q):
+    """The free rotation over ``dt`` of isotropic body ``iu`` (every sphere) with angular
+    momentum ``L`` [kg m^2/s] after the opening kick: omega = L / I in the world frame, and the
+    turn is one rotation about it, applied on the world side of q. Returns the new q, omega
+    [rad/s] and the spin predicted at the end of the step (L + h torque) / I."""
+    ii = 1.0 / b_inertia[iu, 0]
+    wx = lx * ii
+    wy = ly * ii
+    wz = lz * ii
+    cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
+    k = 0.5 * dt * sc
+    qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[iu, 0], b_q[iu, 1], b_q[iu, 2],
+                          b_q[iu, 3])
+    return (qw, qx, qy, qz, wx, wy, wz, (lx + h * tx) * ii, (ly + h * ty) * ii,
+            (lz + h * tz) * ii)
+
+
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _plain(lo, hi, b_mode, b_inertia, b_offmax, b_peb):
+    """Whether bodies ``lo:hi`` are all free spheres: isotropic, one pebble at the centre
+    (what :func:`_sphere_sweep` moves)."""
+    for i in range(lo, hi):
+        iu = numba.uint64(i)
+        if b_mode[iu] != 0 or b_offmax[iu] != 0.0 or b_peb[iu + 1] - b_peb[iu] != 1 \
+                or b_inertia[iu, 0] != b_inertia[iu, 1] or b_inertia[iu, 0] != b_inertia[iu, 2]:
+            return False
+    return True
+
+
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _sphere_sweep(lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque,
+                  b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_peb, b_ref_pos,
+                  p_pos, b_rot):
+    """:func:`_bodies_chunks`'s sweep over bodies ``lo:hi`` when they are all free spheres
+    (:func:`_plain`, every body of a sphere scene): the same steps in the same arithmetic
+    without the branches for clumps, kinematic and fixed bodies, whose registers and spills
+    made a sphere's drift 40 % dearer on two threads (docs/performance.md, session 11).
+    Returns the chunk's non-finite body (or -1) and its largest two displacements since the
+    rebuild, largest displacement in this step and farthest pebble move (chunk_f[c, 1:5])."""
+    worst = 0.0
+    second = 0.0
+    umax = 0.0
+    pmax = 0.0
+    bad = -1
+    gx = gravity[0]
+    gy = gravity[1]
+    gz = gravity[2]
+    for i in range(lo, hi):
+        iu = numba.uint64(i)
+        im = b_invm[iu]
+        if gather:
+            fx, fy, fz, tx, ty, tz = _gathered(b_acc, iu)
+            b_force[iu, 0] = fx
+            b_force[iu, 1] = fy
+            b_force[iu, 2] = fz
+            b_torque[iu, 0] = tx
+            b_torque[iu, 1] = ty
+            b_torque[iu, 2] = tz
+            b_vel[iu, 0] += hc * (fx * im + gx)
+            b_vel[iu, 1] += hc * (fy * im + gy)
+            b_vel[iu, 2] += hc * (fz * im + gz)
+            b_L[iu, 0] += hc * tx
+            b_L[iu, 1] += hc * ty
+            b_L[iu, 2] += hc * tz
+            wx = b_L[iu, 0]
+            wy = b_L[iu, 1]
+            wz = b_L[iu, 2]
+            if not drift:
+                ii = 1.0 / b_inertia[iu, 0]
+                wx = wx * ii
+                wy = wy * ii
+                wz = wz * ii
+                b_omega[iu, 0] = wx
+                b_omega[iu, 1] = wy
+                b_omega[iu, 2] = wz
+            if not (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
+                    and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
+                    and math.isfinite(wx + wy + wz)):
+                bad = i
+        else:
+            fx = b_force[iu, 0]
+            fy = b_force[iu, 1]
+            fz = b_force[iu, 2]
+            tx = b_torque[iu, 0]
+            ty = b_torque[iu, 1]
+            tz = b_torque[iu, 2]
+        if not drift:
+            continue
+        ax = fx * im + gx
+        ay = fy * im + gy
+        az = fz * im + gz
+        vx = b_vel[iu, 0] + h * ax
+        vy = b_vel[iu, 1] + h * ay
+        vz = b_vel[iu, 2] + h * az
+        lx = b_L[iu, 0] + h * tx
+        ly = b_L[iu, 1] + h * ty
+        lz = b_L[iu, 2] + h * tz
+        b_vel[iu, 0] = vx
+        b_vel[iu, 1] = vy
+        b_vel[iu, 2] = vz
+        b_L[iu, 0] = lx
+        b_L[iu, 1] = ly
+        b_L[iu, 2] = lz
+        px = b_pos[iu, 0] + dt * vx
+        py = b_pos[iu, 1] + dt * vy
+        pz = b_pos[iu, 2] + dt * vz
+        b_pos[iu, 0] = px
+        b_pos[iu, 1] = py
+        b_pos[iu, 2] = pz
+        u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
+        qw, qx, qy, qz, wx, wy, wz, wpx, wpy, wpz = _isotropic_turn(iu, dt, h, lx, ly, lz, tx,
+                                                                    ty, tz, b_inertia, b_q)
+        b_q[iu, 0] = qw
+        b_q[iu, 1] = qx
+        b_q[iu, 2] = qy
+        b_q[iu, 3] = qz
+        b_omega[iu, 0] = wx
+        b_omega[iu, 1] = wy
+        b_omega[iu, 2] = wz
+        b_vp[iu, 0] = vx + h * ax
+        b_vp[iu, 1] = vy + h * ay
+        b_vp[iu, 2] = vz + h * az
+        b_wp[iu, 0] = wpx
+        b_wp[iu, 1] = wpy
+        b_wp[iu, 2] = wpz
+        p = b_peb[iu]
+        p_pos[p, 0] = px
+        p_pos[p, 1] = py
+        p_pos[p, 2] = pz
+        dx = px - b_ref_pos[iu, 0]
+        dy = py - b_ref_pos[iu, 1]
+        dz = pz - b_ref_pos[iu, 2]
+        disp = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if u > pmax:
+            pmax = u
+        u += abs(b_rot[iu])  # (a sphere's rotational part is 0; a restored value is let go)
+        if u > umax:
+            umax = u
+        b_rot[iu] = 0.0
+        if disp > worst:
+            second = worst
+            worst = disp
+        elif disp > second:
+            second = disp
+    return bad, worst, second, umax, pmax
+
+
 @numba.njit(fastmath=CONTRACT, cache=True, parallel=True, error_model="numpy",
             no_cfunc_wrapper=True)
 def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, b_mode,
@@ -495,6 +670,19 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
             if c >= c1:
                 break
             lo, hi = _chunk(c, nb)
+            if _plain(lo, hi, b_mode, b_inertia, b_offmax, b_peb):
+                bad, worst, second, umax, pmax = _sphere_sweep(
+                    lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque,
+                    b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_peb, b_ref_pos,
+                    p_pos, b_rot)
+                if gather:
+                    chunk_i[c, 3] = bad
+                if drift:
+                    chunk_f[c, 1] = worst
+                    chunk_f[c, 2] = second
+                    chunk_f[c, 3] = umax
+                    chunk_f[c, 4] = pmax
+                continue
             worst = 0.0
             second = 0.0
             umax = 0.0
@@ -503,27 +691,7 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
             for i in range(lo, hi):
                 iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
                 if gather:
-                    ix = numba.int64(0)
-                    iy = numba.int64(0)
-                    iz = numba.int64(0)
-                    jx = numba.int64(0)
-                    jy = numba.int64(0)
-                    jz = numba.int64(0)
-                    for g in range(b_acc.shape[0]):
-                        ix += b_acc[g, iu, 0]
-                        iy += b_acc[g, iu, 1]
-                        iz += b_acc[g, iu, 2]
-                        jx += b_acc[g, iu, 3]
-                        jy += b_acc[g, iu, 4]
-                        jz += b_acc[g, iu, 5]
-                        for k in range(6):
-                            b_acc[g, iu, k] = 0  # ready for the next force pass
-                    fx = ix * ACC_UNIT
-                    fy = iy * ACC_UNIT
-                    fz = iz * ACC_UNIT
-                    tx = jx * ACC_UNIT
-                    ty = jy * ACC_UNIT
-                    tz = jz * ACC_UNIT
+                    fx, fy, fz, tx, ty, tz = _gathered(b_acc, iu)
                     b_force[iu, 0] = fx
                     b_force[iu, 1] = fy
                     b_force[iu, 2] = fz
@@ -595,17 +763,9 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
                             and b_inertia[iu, 0] == b_inertia[iu, 2]:
                         # Isotropic body (every sphere): omega = L / I in the world frame, and the
                         # free rotation is one turn about it, applied on the world side of q.
-                        ii = 1.0 / b_inertia[iu, 0]
-                        wx = lx * ii
-                        wy = ly * ii
-                        wz = lz * ii
-                        cw, sc = cos_sinc(0.25 * dt * dt * (wx * wx + wy * wy + wz * wz))
-                        k = 0.5 * dt * sc
-                        qw, qx, qy, qz = qmul(cw, k * wx, k * wy, k * wz, b_q[iu, 0], b_q[iu, 1],
-                                              b_q[iu, 2], b_q[iu, 3])
-                        wpx = (lx + h * b_torque[iu, 0]) * ii
-                        wpy = (ly + h * b_torque[iu, 1]) * ii
-                        wpz = (lz + h * b_torque[iu, 2]) * ii
+                        qw, qx, qy, qz, wx, wy, wz, wpx, wpy, wpz = _isotropic_turn(
+                            iu, dt, h, lx, ly, lz, b_torque[iu, 0], b_torque[iu, 1],
+                            b_torque[iu, 2], b_inertia, b_q)
                     else:
                         # Euler's equations by the symplectic splitting, in the principal frame
                         qw = b_q[iu, 0]

@@ -426,7 +426,7 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
-@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _gathered(b_acc, iu):
     """Body ``iu``'s force and torque [N, N m]: the sum of every force-pass row of ``b_acc``
@@ -450,7 +450,7 @@ def _gathered(b_acc, iu):
             jz * ACC_UNIT)
 
 
-@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _isotropic_turn(iu, dt, h, lx, ly, lz, tx, ty, tz, b_inertia, b_q):
     """The free rotation over ``dt`` of isotropic body ``iu`` (every sphere) with angular
@@ -469,7 +469,7 @@ def _isotropic_turn(iu, dt, h, lx, ly, lz, tx, ty, tz, b_inertia, b_q):
             (lz + h * tz) * ii)
 
 
-@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _plain(lo, hi, b_mode, b_inertia, b_offmax, b_peb):
     """Whether bodies ``lo:hi`` are all free spheres: isotropic, one pebble at the centre

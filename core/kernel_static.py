@@ -428,9 +428,10 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
 
 @numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
-def _gathered(b_acc, iu):
-    """Body ``iu``'s force and torque [N, N m]: the sum of every force-pass row of ``b_acc``
-    (fixed point, :func:`_fixed`), which it zeroes for the next force pass."""
+def _gathered(b_acc, iu, b_force, b_torque):
+    """Body ``iu``'s force and torque [N, N m], stored in ``b_force``/``b_torque`` and
+    returned: the sum of every force-pass row of ``b_acc`` (fixed point, :func:`_fixed`), which
+    it zeroes for the next force pass."""
     ix = numba.int64(0)
     iy = numba.int64(0)
     iz = numba.int64(0)
@@ -446,8 +447,101 @@ def _gathered(b_acc, iu):
         jz += b_acc[g, iu, 5]
         for k in range(6):
             b_acc[g, iu, k] = 0
-    return (ix * ACC_UNIT, iy * ACC_UNIT, iz * ACC_UNIT, jx * ACC_UNIT, jy * ACC_UNIT,
-            jz * ACC_UNIT)
+    fx = ix * ACC_UNIT
+    fy = iy * ACC_UNIT
+    fz = iz * ACC_UNIT
+    tx = jx * ACC_UNIT
+    ty = jy * ACC_UNIT
+    tz = jz * ACC_UNIT
+    b_force[iu, 0] = fx
+    b_force[iu, 1] = fy
+    b_force[iu, 2] = fz
+    b_torque[iu, 0] = tx
+    b_torque[iu, 1] = ty
+    b_torque[iu, 2] = tz
+    return fx, fy, fz, tx, ty, tz
+
+
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _closing_kick(iu, hc, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L):
+    """The closing half kick of free body ``iu``: v += hc (F/m + g), L += hc torque."""
+    b_vel[iu, 0] += hc * (fx * im + gravity[0])
+    b_vel[iu, 1] += hc * (fy * im + gravity[1])
+    b_vel[iu, 2] += hc * (fz * im + gravity[2])
+    b_L[iu, 0] += hc * tx
+    b_L[iu, 1] += hc * ty
+    b_L[iu, 2] += hc * tz
+
+
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _finite(iu, b_vel, b_pos, wx, wy, wz):
+    """Whether body ``iu``'s velocity, position and ``w`` (its spin, or its angular momentum,
+    finite exactly when the spin is) are finite."""
+    return (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
+            and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
+            and math.isfinite(wx + wy + wz))
+
+
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _kick_drift(iu, dt, h, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L, b_pos):
+    """The opening half kick (h) and the drift (dt) of free body ``iu``'s centre. Returns the
+    half-step velocity [m/s], the acceleration F/m + g [m/s^2], the half-step angular momentum
+    and the distance the centre moved [m]."""
+    ax = fx * im + gravity[0]
+    ay = fy * im + gravity[1]
+    az = fz * im + gravity[2]
+    vx = b_vel[iu, 0] + h * ax
+    vy = b_vel[iu, 1] + h * ay
+    vz = b_vel[iu, 2] + h * az
+    lx = b_L[iu, 0] + h * tx
+    ly = b_L[iu, 1] + h * ty
+    lz = b_L[iu, 2] + h * tz
+    b_vel[iu, 0] = vx
+    b_vel[iu, 1] = vy
+    b_vel[iu, 2] = vz
+    b_L[iu, 0] = lx
+    b_L[iu, 1] = ly
+    b_L[iu, 2] = lz
+    b_pos[iu, 0] += dt * vx
+    b_pos[iu, 1] += dt * vy
+    b_pos[iu, 2] += dt * vz
+    u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
+    return vx, vy, vz, ax, ay, az, lx, ly, lz, u
+
+
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _store_turn(iu, h, qw, qx, qy, qz, wx, wy, wz, vx, vy, vz, ax, ay, az, wpx, wpy, wpz, b_q,
+                b_omega, b_vp, b_wp):
+    """Free body ``iu``'s new orientation and spin, and the velocities predicted at the end of
+    the step for velocity-dependent forces: v + h a and the predicted spin ``wp``."""
+    b_q[iu, 0] = qw
+    b_q[iu, 1] = qx
+    b_q[iu, 2] = qy
+    b_q[iu, 3] = qz
+    b_omega[iu, 0] = wx
+    b_omega[iu, 1] = wy
+    b_omega[iu, 2] = wz
+    b_vp[iu, 0] = vx + h * ax
+    b_vp[iu, 1] = vy + h * ay
+    b_vp[iu, 2] = vz + h * az
+    b_wp[iu, 0] = wpx
+    b_wp[iu, 1] = wpy
+    b_wp[iu, 2] = wpz
+
+
+@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+            no_cfunc_wrapper=True)
+def _top_two(disp, worst, second):
+    """The largest two of ``worst >= second`` and ``disp``."""
+    if disp > worst:
+        return disp, worst
+    if disp > second:
+        return worst, disp
+    return worst, second
 
 
 @numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
@@ -498,26 +592,12 @@ def _sphere_sweep(lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_fo
     umax = 0.0
     pmax = 0.0
     bad = -1
-    gx = gravity[0]
-    gy = gravity[1]
-    gz = gravity[2]
     for i in range(lo, hi):
         iu = numba.uint64(i)
         im = b_invm[iu]
         if gather:
-            fx, fy, fz, tx, ty, tz = _gathered(b_acc, iu)
-            b_force[iu, 0] = fx
-            b_force[iu, 1] = fy
-            b_force[iu, 2] = fz
-            b_torque[iu, 0] = tx
-            b_torque[iu, 1] = ty
-            b_torque[iu, 2] = tz
-            b_vel[iu, 0] += hc * (fx * im + gx)
-            b_vel[iu, 1] += hc * (fy * im + gy)
-            b_vel[iu, 2] += hc * (fz * im + gz)
-            b_L[iu, 0] += hc * tx
-            b_L[iu, 1] += hc * ty
-            b_L[iu, 2] += hc * tz
+            fx, fy, fz, tx, ty, tz = _gathered(b_acc, iu, b_force, b_torque)
+            _closing_kick(iu, hc, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L)
             wx = b_L[iu, 0]
             wy = b_L[iu, 1]
             wz = b_L[iu, 2]
@@ -529,9 +609,7 @@ def _sphere_sweep(lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_fo
                 b_omega[iu, 0] = wx
                 b_omega[iu, 1] = wy
                 b_omega[iu, 2] = wz
-            if not (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
-                    and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
-                    and math.isfinite(wx + wy + wz)):
+            if not _finite(iu, b_vel, b_pos, wx, wy, wz):
                 bad = i
         else:
             fx = b_force[iu, 0]
@@ -542,43 +620,15 @@ def _sphere_sweep(lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_fo
             tz = b_torque[iu, 2]
         if not drift:
             continue
-        ax = fx * im + gx
-        ay = fy * im + gy
-        az = fz * im + gz
-        vx = b_vel[iu, 0] + h * ax
-        vy = b_vel[iu, 1] + h * ay
-        vz = b_vel[iu, 2] + h * az
-        lx = b_L[iu, 0] + h * tx
-        ly = b_L[iu, 1] + h * ty
-        lz = b_L[iu, 2] + h * tz
-        b_vel[iu, 0] = vx
-        b_vel[iu, 1] = vy
-        b_vel[iu, 2] = vz
-        b_L[iu, 0] = lx
-        b_L[iu, 1] = ly
-        b_L[iu, 2] = lz
-        px = b_pos[iu, 0] + dt * vx
-        py = b_pos[iu, 1] + dt * vy
-        pz = b_pos[iu, 2] + dt * vz
-        b_pos[iu, 0] = px
-        b_pos[iu, 1] = py
-        b_pos[iu, 2] = pz
-        u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
+        vx, vy, vz, ax, ay, az, lx, ly, lz, u = _kick_drift(iu, dt, h, im, gravity, fx, fy, fz,
+                                                            tx, ty, tz, b_vel, b_L, b_pos)
+        px = b_pos[iu, 0]
+        py = b_pos[iu, 1]
+        pz = b_pos[iu, 2]
         qw, qx, qy, qz, wx, wy, wz, wpx, wpy, wpz = _isotropic_turn(iu, dt, h, lx, ly, lz, tx,
                                                                     ty, tz, b_inertia, b_q)
-        b_q[iu, 0] = qw
-        b_q[iu, 1] = qx
-        b_q[iu, 2] = qy
-        b_q[iu, 3] = qz
-        b_omega[iu, 0] = wx
-        b_omega[iu, 1] = wy
-        b_omega[iu, 2] = wz
-        b_vp[iu, 0] = vx + h * ax
-        b_vp[iu, 1] = vy + h * ay
-        b_vp[iu, 2] = vz + h * az
-        b_wp[iu, 0] = wpx
-        b_wp[iu, 1] = wpy
-        b_wp[iu, 2] = wpz
+        _store_turn(iu, h, qw, qx, qy, qz, wx, wy, wz, vx, vy, vz, ax, ay, az, wpx, wpy, wpz,
+                    b_q, b_omega, b_vp, b_wp)
         p = b_peb[iu]
         p_pos[p, 0] = px
         p_pos[p, 1] = py
@@ -593,11 +643,7 @@ def _sphere_sweep(lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_fo
         if u > umax:
             umax = u
         b_rot[iu] = 0.0
-        if disp > worst:
-            second = worst
-            worst = disp
-        elif disp > second:
-            second = disp
+        worst, second = _top_two(disp, worst, second)
     return bad, worst, second, umax, pmax
 
 
@@ -670,41 +716,25 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
             if c >= c1:
                 break
             lo, hi = _chunk(c, nb)
-            if _plain(lo, hi, b_mode, b_inertia, b_offmax, b_peb):
-                bad, worst, second, umax, pmax = _sphere_sweep(
-                    lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque,
-                    b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_peb, b_ref_pos,
-                    p_pos, b_rot)
-                if gather:
-                    chunk_i[c, 3] = bad
-                if drift:
-                    chunk_f[c, 1] = worst
-                    chunk_f[c, 2] = second
-                    chunk_f[c, 3] = umax
-                    chunk_f[c, 4] = pmax
-                continue
             worst = 0.0
             second = 0.0
             umax = 0.0
             pmax = 0.0
             bad = -1
-            for i in range(lo, hi):
+            end = hi
+            if _plain(lo, hi, b_mode, b_inertia, b_offmax, b_peb):
+                bad, worst, second, umax, pmax = _sphere_sweep(
+                    lo, hi, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque,
+                    b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp, b_inertia, b_peb, b_ref_pos,
+                    p_pos, b_rot)
+                end = lo  # (swept: the general sweep below has nothing left to do)
+            for i in range(lo, end):
                 iu = numba.uint64(i)  # (an unsigned index: no negative-index wraparound to compute)
                 if gather:
-                    fx, fy, fz, tx, ty, tz = _gathered(b_acc, iu)
-                    b_force[iu, 0] = fx
-                    b_force[iu, 1] = fy
-                    b_force[iu, 2] = fz
-                    b_torque[iu, 0] = tx
-                    b_torque[iu, 1] = ty
-                    b_torque[iu, 2] = tz
+                    fx, fy, fz, tx, ty, tz = _gathered(b_acc, iu, b_force, b_torque)
                     if b_mode[iu] == 0:
-                        b_vel[iu, 0] += hc * (fx * b_invm[iu] + gravity[0])
-                        b_vel[iu, 1] += hc * (fy * b_invm[iu] + gravity[1])
-                        b_vel[iu, 2] += hc * (fz * b_invm[iu] + gravity[2])
-                        b_L[iu, 0] += hc * tx
-                        b_L[iu, 1] += hc * ty
-                        b_L[iu, 2] += hc * tz
+                        _closing_kick(iu, hc, b_invm[iu], gravity, fx, fy, fz, tx, ty, tz, b_vel,
+                                      b_L)
                         # (omega is finite when L is: a finite check of L stands for it)
                         wx = b_L[iu, 0]
                         wy = b_L[iu, 1]
@@ -728,9 +758,7 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
                             b_omega[iu, 0] = wx
                             b_omega[iu, 1] = wy
                             b_omega[iu, 2] = wz
-                        if not (math.isfinite(b_vel[iu, 0] + b_vel[iu, 1] + b_vel[iu, 2])
-                                and math.isfinite(b_pos[iu, 0] + b_pos[iu, 1] + b_pos[iu, 2])
-                                and math.isfinite(wx + wy + wz)):
+                        if not _finite(iu, b_vel, b_pos, wx, wy, wz):
                             bad = i
                 if not drift:
                     continue
@@ -742,23 +770,10 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
                 oy = b_q[iu, 2]
                 oz = b_q[iu, 3]
                 if mode == 0:
-                    im = b_invm[iu]
-                    vx = b_vel[iu, 0] + h * (b_force[iu, 0] * im + gravity[0])
-                    vy = b_vel[iu, 1] + h * (b_force[iu, 1] * im + gravity[1])
-                    vz = b_vel[iu, 2] + h * (b_force[iu, 2] * im + gravity[2])
-                    lx = b_L[iu, 0] + h * b_torque[iu, 0]
-                    ly = b_L[iu, 1] + h * b_torque[iu, 1]
-                    lz = b_L[iu, 2] + h * b_torque[iu, 2]
-                    b_vel[iu, 0] = vx
-                    b_vel[iu, 1] = vy
-                    b_vel[iu, 2] = vz
-                    b_L[iu, 0] = lx
-                    b_L[iu, 1] = ly
-                    b_L[iu, 2] = lz
-                    b_pos[iu, 0] += dt * vx
-                    b_pos[iu, 1] += dt * vy
-                    b_pos[iu, 2] += dt * vz
-                    u = dt * math.sqrt(vx * vx + vy * vy + vz * vz)
+                    vx, vy, vz, ax, ay, az, lx, ly, lz, u = _kick_drift(
+                        iu, dt, h, b_invm[iu], gravity, b_force[iu, 0], b_force[iu, 1],
+                        b_force[iu, 2], b_torque[iu, 0], b_torque[iu, 1], b_torque[iu, 2], b_vel,
+                        b_L, b_pos)
                     if b_inertia[iu, 0] == b_inertia[iu, 1] \
                             and b_inertia[iu, 0] == b_inertia[iu, 2]:
                         # Isotropic body (every sphere): omega = L / I in the world frame, and the
@@ -782,19 +797,8 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
                                               ly + h * b_torque[iu, 1], lz + h * b_torque[iu, 2])
                         wpx, wpy, wpz = qrot(qw, qx, qy, qz, p0 / b_inertia[iu, 0],
                                              p1 / b_inertia[iu, 1], p2 / b_inertia[iu, 2])
-                    b_q[iu, 0] = qw
-                    b_q[iu, 1] = qx
-                    b_q[iu, 2] = qy
-                    b_q[iu, 3] = qz
-                    b_omega[iu, 0] = wx
-                    b_omega[iu, 1] = wy
-                    b_omega[iu, 2] = wz
-                    b_vp[iu, 0] = vx + h * (b_force[iu, 0] * im + gravity[0])
-                    b_vp[iu, 1] = vy + h * (b_force[iu, 1] * im + gravity[1])
-                    b_vp[iu, 2] = vz + h * (b_force[iu, 2] * im + gravity[2])
-                    b_wp[iu, 0] = wpx
-                    b_wp[iu, 1] = wpy
-                    b_wp[iu, 2] = wpz
+                    _store_turn(iu, h, qw, qx, qy, qz, wx, wy, wz, vx, vy, vz, ax, ay, az, wpx,
+                                wpy, wpz, b_q, b_omega, b_vp, b_wp)
                 elif b_motion is None:
                     # no kinematic body in the scene (their branch is then not compiled): fixed
                     b_rot[iu] = 0.0
@@ -877,11 +881,7 @@ def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, 
                     umax = u
                 b_rot[iu] = rot
                 disp += rot
-                if disp > worst:
-                    second = worst
-                    worst = disp
-                elif disp > second:
-                    second = disp
+                worst, second = _top_two(disp, worst, second)
             if gather:
                 chunk_i[c, 3] = bad
             if drift:

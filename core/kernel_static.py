@@ -426,7 +426,7 @@ def update_walls(t, m_kind, m_par, m_state, pl_p0, pl_n0, pl_motion, pl_p, pl_n)
         pl_n[w, 2] = z
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _gathered(b_acc, iu, b_force, b_torque):
     """Body ``iu``'s force and torque [N, N m], stored in ``b_force``/``b_torque`` and
@@ -462,7 +462,7 @@ def _gathered(b_acc, iu, b_force, b_torque):
     return fx, fy, fz, tx, ty, tz
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _closing_kick(iu, hc, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L):
     """The closing half kick of free body ``iu``: v += hc (F/m + g), L += hc torque."""
@@ -474,7 +474,7 @@ def _closing_kick(iu, hc, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L):
     b_L[iu, 2] += hc * tz
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _finite(iu, b_vel, b_pos, wx, wy, wz):
     """Whether body ``iu``'s velocity, position and ``w`` (its spin, or its angular momentum,
@@ -484,7 +484,7 @@ def _finite(iu, b_vel, b_pos, wx, wy, wz):
             and math.isfinite(wx + wy + wz))
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _kick_drift(iu, dt, h, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L, b_pos):
     """The opening half kick (h) and the drift (dt) of free body ``iu``'s centre. Returns the
@@ -512,7 +512,7 @@ def _kick_drift(iu, dt, h, im, gravity, fx, fy, fz, tx, ty, tz, b_vel, b_L, b_po
     return vx, vy, vz, ax, ay, az, lx, ly, lz, u
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _store_turn(iu, h, qw, qx, qy, qz, wx, wy, wz, vx, vy, vz, ax, ay, az, wpx, wpy, wpz, b_q,
                 b_omega, b_vp, b_wp):
@@ -533,7 +533,7 @@ def _store_turn(iu, h, qw, qx, qy, qz, wx, wy, wz, vx, vy, vz, ax, ay, az, wpx, 
     b_wp[iu, 2] = wpz
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _top_two(disp, worst, second):
     """The largest two of ``worst >= second`` and ``disp``."""
@@ -544,7 +544,7 @@ def _top_two(disp, worst, second):
     return worst, second
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _isotropic_turn(iu, dt, h, lx, ly, lz, tx, ty, tz, b_inertia, b_q):
     """The free rotation over ``dt`` of isotropic body ``iu`` (every sphere) with angular
@@ -563,7 +563,7 @@ def _isotropic_turn(iu, dt, h, lx, ly, lz, tx, ty, tz, b_inertia, b_q):
             (lz + h * tz) * ii)
 
 
-@numba.njit(fastmath=CONTRACT, inline="always", error_model="numpy", _nrt=False,
+@numba.njit(fastmath=CONTRACT, forceinline=True, error_model="numpy", _nrt=False,
             no_cfunc_wrapper=True)
 def _plain(lo, hi, b_mode, b_inertia, b_offmax, b_peb):
     """Whether bodies ``lo:hi`` are all free spheres: isotropic, one pebble at the centre

@@ -670,7 +670,7 @@ def bodies(gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force, b_torque, 
                        chunk_i, b_rot)
 
 
-@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", no_cfunc_wrapper=True)
+@numba.njit(fastmath=CONTRACT, cache=True, error_model="numpy", _nrt=False, no_cfunc_wrapper=True)
 def _bodies_chunks(own, nblk, claims, gather, hc, drift, dt, h, gravity, b_acc, b_invm, b_force,
                    b_torque, b_mode, b_motion, b_pos, b_vel, b_q, b_L, b_omega, b_vp, b_wp,
                    b_inertia, b_pos0, b_q0, b_peb, b_ref_pos, b_ref_q, b_offmax, p_off, p_pos,
